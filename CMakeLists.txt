@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.20)
+# C is enabled because PCL's VTK dependency asks for MPI::MPI_C at generate time.
+project(aom VERSION 0.1.0 DESCRIPTION "Automatic object modelling: perception + manipulation" LANGUAGES C CXX)
+
+option(AOM_BUILD_TESTS "Build the test suite" ON)
+option(AOM_BUILD_BENCHMARKS "Build the benchmarks" OFF)
+option(AOM_BUILD_EXAMPLES "Build examples/ in-tree (they also build out of tree against the installed SDK)" ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_program(AOM_CCACHE ccache)
+if(AOM_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_C_COMPILER_LAUNCHER ${AOM_CCACHE})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${AOM_CCACHE})
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+include(GNUInstallDirs)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+# Where aom_add_plugin puts plugin libraries in this build; the host finds
+# them relative to its own location (bin/../lib/aom/plugins).
+set(AOM_PLUGIN_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib/aom/plugins)
+set(AOM_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/aom/plugins)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+add_subdirectory(sdk)
+include(sdk/cmake/aomPlugin.cmake)
+add_subdirectory(framework)
+add_subdirectory(plugins)
+
+if(AOM_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+
+if(AOM_BUILD_TESTS OR AOM_BUILD_BENCHMARKS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

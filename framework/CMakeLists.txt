@@ -1,0 +1,37 @@
+# The host: libaom_framework (static, linked into the aom binary and the
+# tests) and the aom command-line program.
+find_package(yaml-cpp REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+
+add_library(aom_framework STATIC
+  core/src/diagnostics.cpp
+  core/src/config_tree.cpp
+  core/src/param_check.cpp
+  core/src/config.cpp
+  core/src/plugin_registry.cpp
+  core/src/instances.cpp
+  core/src/run_log.cpp
+  core/src/run_directory.cpp)
+add_library(aom::framework ALIAS aom_framework)
+target_include_directories(aom_framework PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core/include)
+# BOOST_DLL_USE_STD_FS: Boost.DLL header-only on std::filesystem.
+target_compile_definitions(aom_framework
+  PUBLIC BOOST_DLL_USE_STD_FS
+  PRIVATE AOM_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${AOM_PLUGIN_INSTALL_DIR}")
+target_link_libraries(aom_framework PUBLIC aom::sdk yaml-cpp spdlog::spdlog ${CMAKE_DL_LIBS})
+set_target_properties(aom_framework PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# The embedded default config: `aom run` without a file runs configs/default.yaml.
+set(AOM_DEFAULT_CONFIG_FILE ${PROJECT_SOURCE_DIR}/configs/default.yaml)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${AOM_DEFAULT_CONFIG_FILE})
+file(READ ${AOM_DEFAULT_CONFIG_FILE} AOM_DEFAULT_CONFIG_TEXT)
+configure_file(app/embedded_config.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_config.cpp @ONLY)
+
+add_executable(aom
+  app/main.cpp
+  app/commands.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/embedded_config.cpp)
+target_include_directories(aom PRIVATE app)
+target_link_libraries(aom PRIVATE aom::framework CLI11::CLI11)
+install(TARGETS aom RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT host)

@@ -1,0 +1,74 @@
+// aom: automatic object modelling. See `aom --help` and README.md.
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include <aom/version.hpp>
+
+#include "commands.hpp"
+
+namespace {
+
+void addConfigOptions(CLI::App& command, aom::app::ConfigOptions& options, bool config_required) {
+  auto* config = command.add_option("config", options.config, "config file (YAML)");
+  if (config_required) config->required();
+  command.add_option("--set", options.overrides, "override a value: INSTANCE.KEY=VALUE (repeatable)")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);
+  command.add_option("--plugin-path", options.plugin_paths, "also search this folder for plugins (repeatable)")
+      ->allow_extra_args(false);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"aom: builds complete 3-D models of rigid objects with a camera and a robot arm"};
+  app.require_subcommand(0, 1);
+  bool show_version = false;
+  app.add_flag("--version", show_version, "print the version and the plugin SDK ABI");
+
+  aom::app::ConfigOptions run_options;
+  std::string out;
+  std::uint64_t seed = 0;
+  auto* run = app.add_subcommand("run", "run a modelling job (no CONFIG: the embedded configs/default.yaml)");
+  addConfigOptions(*run, run_options, false);
+  run->add_option("--out", out, "run folder (default: RUN_ROOT/NAME-TIMESTAMP)");
+  auto* seed_option = run->add_option("--seed", seed, "random seed (overrides the config's seed)");
+
+  aom::app::ConfigOptions validate_options;
+  auto* validate = app.add_subcommand("validate", "check a config without constructing anything");
+  addConfigOptions(*validate, validate_options, true);
+
+  std::string plugin_name;
+  std::vector<std::string> plugin_paths;
+  auto* plugins = app.add_subcommand("plugins", "list plugins, or print one plugin's parameter table");
+  plugins->add_option("name", plugin_name, "plugin whose parameters to print");
+  plugins->add_option("--plugin-path", plugin_paths, "also search this folder (repeatable)")->allow_extra_args(false);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? aom::app::kExitOk : aom::app::kExitInvalid;
+  }
+
+  if (show_version) {
+    std::cout << "aom " << AOM_VERSION_STRING << " (plugin SDK ABI " << AOM_SDK_ABI_VERSION << ")\n";
+    return aom::app::kExitOk;
+  }
+  std::string command_line;
+  for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
+  try {
+    if (*run) {
+      if (*seed_option) run_options.seed = seed;
+      return aom::app::runCommand(run_options, out.empty() ? std::nullopt : std::optional<std::string>(out), command_line);
+    }
+    if (*validate) return aom::app::validateCommand(validate_options);
+    if (*plugins) return aom::app::pluginsCommand(plugin_name, plugin_paths);
+  } catch (const std::exception& e) {
+    std::cerr << "aom: " << e.what() << "\n";
+    return aom::app::kExitFailure;
+  }
+  std::cout << app.help();
+  return aom::app::kExitOk;
+}

@@ -1,0 +1,94 @@
+#include "aom/core/instances.hpp"
+
+#include <algorithm>
+
+namespace aom::core {
+
+std::uint64_t instanceSeed(std::uint64_t run_seed, const std::string& id) {
+  std::uint64_t hash = 1469598103934665603ull;  // FNV-1a
+  for (const unsigned char c : id) hash = (hash ^ c) * 1099511628211ull;
+  std::uint64_t z = run_seed ^ hash;  // splitmix64 finaliser
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  return z ^ (z >> 31);
+}
+
+class InstanceSet::InstanceContext final : public Context {
+ public:
+  InstanceContext(const InstanceSet& owner, std::string id, std::string plugin, RunLog& log, std::string run_directory,
+                  std::uint64_t seed, TimingTotals& timings)
+      : owner_(owner),
+        id_(std::move(id)),
+        plugin_(std::move(plugin)),
+        logger_(log, id_),
+        run_directory_(std::move(run_directory)),
+        seed_(seed),
+        timings_(timings) {}
+
+  const std::string& instanceId() const override { return id_; }
+  const std::string& pluginName() const override { return plugin_; }
+  Logger& logger() override { return logger_; }
+  const std::string& runDirectory() const override { return run_directory_; }
+  std::uint64_t seed() const override { return seed_; }
+  void recordTiming(std::string_view operation, double seconds) override {
+    auto& entry = timings_.entries[{id_, std::string(operation)}];
+    entry.calls += 1;
+    entry.seconds += seconds;
+  }
+
+ protected:
+  Plugin* findInstance(const std::string& id) override { return owner_.find(id); }
+
+ private:
+  const InstanceSet& owner_;
+  std::string id_;
+  std::string plugin_;
+  InstanceLogger logger_;
+  std::string run_directory_;
+  std::uint64_t seed_;
+  TimingTotals& timings_;
+};
+
+InstanceSet::InstanceSet(const ResolvedConfig& config, const PluginRegistry& registry, RunLog& log,
+                         std::string run_directory) {
+  // Instances arrive in dependency order: anything an instance refers to is
+  // already configured when its own configure() runs.
+  for (const auto& instance : config.instances) {
+    const PluginEntry& entry = *instance.plugin;
+    Slot slot;
+    slot.id = instance.id;
+    slot.context = std::make_unique<InstanceContext>(*this, instance.id, entry.name, log, run_directory,
+                                                     instanceSeed(config.seed, instance.id), timings_);
+    const std::string what = "instance '" + instance.id + "' (plugin " + entry.name + " from " + entry.library.string() + ")";
+    try {
+      slot.plugin = registry.create(entry);
+    } catch (const std::exception& e) {
+      throw InstanceError(instance.location, instance.id, what + ": construction failed: " + e.what());
+    }
+    try {
+      slot.plugin->configure(instance.params, *slot.context);
+    } catch (const std::exception& e) {
+      throw InstanceError(instance.location, instance.id, what + ": configure failed: " + e.what());
+    }
+    slots_.push_back(std::move(slot));
+  }
+}
+
+InstanceSet::~InstanceSet() {
+  // Dependents first: reverse construction order.
+  while (!slots_.empty()) slots_.pop_back();
+}
+
+Plugin* InstanceSet::find(const std::string& id) const {
+  for (const auto& slot : slots_)
+    if (slot.id == id) return slot.plugin.get();
+  return nullptr;
+}
+
+std::vector<std::string> InstanceSet::ids() const {
+  std::vector<std::string> out;
+  for (const auto& slot : slots_) out.push_back(slot.id);
+  return out;
+}
+
+}  // namespace aom::core

@@ -1,0 +1,2 @@
+# One folder per plugin library.
+add_subdirectory(fixtures)

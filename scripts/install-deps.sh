@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package aom needs (build, tests, benchmarks, and the
+# libraries later stages use: MuJoCo, Embree, Ceres, KDL, OctoMap, Open3D).
+# Skips what is present; safe to run twice. Always --no-install-recommends:
+# with recommends PCL pulls in systemd, udev and network daemons.
+set -euo pipefail
+
+PACKAGES=(
+  build-essential cmake ninja-build pkg-config ccache git
+  libeigen3-dev libyaml-cpp-dev
+  libboost-filesystem-dev libboost-program-options-dev libboost-system-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  libcli11-dev libspdlog-dev nlohmann-json3-dev
+  libopencv-dev libpcl-dev libcgal-dev
+  libmujoco-dev libosmesa6-dev libegl-dev libgl-dev
+  libceres-dev libembree-dev libopen3d-dev liboctomap-dev liborocos-kdl-dev libtbb-dev
+  libfreenect-dev libopenni2-dev
+)
+
+missing=()
+for pkg in "${PACKAGES[@]}"; do
+  status=$(dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null || true)
+  [[ "$status" == "install ok installed" ]] || missing+=("$pkg")
+done
+
+if [[ ${#missing[@]} -eq 0 ]]; then
+  echo "install-deps: all ${#PACKAGES[@]} packages present"
+  exit 0
+fi
+
+echo "install-deps: installing ${#missing[@]} missing package(s): ${missing[*]}"
+SUDO=""
+if [[ $(id -u) -ne 0 ]]; then
+  command -v sudo >/dev/null || { echo "install-deps: not root and no sudo; install as root: apt-get install --no-install-recommends ${missing[*]}" >&2; exit 1; }
+  SUDO="sudo"
+fi
+export DEBIAN_FRONTEND=noninteractive
+start=$(date +%s)
+# Refresh the package lists only when they are absent or older than a day.
+if [[ -z "$(find /var/lib/apt/lists -maxdepth 1 -name '*Packages*' -mtime -1 2>/dev/null | head -n1)" ]]; then
+  $SUDO apt-get update -q
+fi
+$SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
+echo "install-deps: done in $(( $(date +%s) - start )) s"

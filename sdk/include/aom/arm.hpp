@@ -1,0 +1,58 @@
+#pragma once
+// Kind "arm": carries out pushes and support changes. What an arm can tell
+// beyond that is a separate, optional capability (MotionCostModel), so that a
+// person-in-the-loop arm or a logging arm implements only what it can.
+#include <cmath>
+#include <string>
+
+#include "kind_checks.hpp"
+#include "plugin.hpp"
+#include "types.hpp"
+
+namespace aom {
+
+/// Optional capability: reachability and path cost of actions before they run.
+class MotionCostModel {
+ public:
+  virtual ~MotionCostModel() = default;
+  virtual MotionEstimate estimatePush(const PushAction& action) const = 0;
+  virtual MotionEstimate estimateSupportChange(const SupportChangeAction& action) const = 0;
+};
+
+class Arm : public Plugin {
+ public:
+  static constexpr const char* kKind = "arm";
+  const char* kind() const final { return kKind; }
+
+  ActionResult push(const PushAction& action) {
+    checkPush(action);
+    return timed("push", [&] { return doPush(action); });
+  }
+  ActionResult changeSupport(const SupportChangeAction& action) {
+    detail::requireInput(action.obb.extents.allFinite() && (action.obb.extents.array() > 0.0).all() &&
+                             isRigid(action.obb.T_W_B, 1e-4),
+                         context(), "changeSupport needs an OBB with positive extents and a rigid pose");
+    return timed("change_support", [&] { return doChangeSupport(action); });
+  }
+  /// nullptr when the arm cannot predict reachability or cost.
+  const MotionCostModel* motionCost() const { return doMotionCost(); }
+
+ protected:
+  virtual ActionResult doPush(const PushAction& action) = 0;
+  virtual ActionResult doChangeSupport(const SupportChangeAction& action) = 0;
+  virtual const MotionCostModel* doMotionCost() const { return nullptr; }
+
+ private:
+  void checkPush(const PushAction& action) {
+    const double norm = action.direction_W.norm();
+    detail::requireInput(action.contact_W.allFinite() && std::abs(norm - 1.0) < 1e-6, context(),
+                         "push direction must be a finite unit vector; its norm is " + std::to_string(norm) +
+                             "; normalise it");
+    detail::requireInput(std::isfinite(action.distance) && action.distance > 0.0, context(),
+                         "push distance must be > 0 m; got " + std::to_string(action.distance));
+  }
+};
+
+namespace kinds { using arm = Arm; }
+
+}  // namespace aom

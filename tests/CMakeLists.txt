@@ -1,1 +1,70 @@
-# placeholder until tests are written
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Deliberately broken plugin libraries, each in its own folder so that a test
+# can load exactly one of them.
+set(AOM_BROKEN_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/broken)
+set(broken_targets)
+foreach(case abi_mismatch no_descriptor missing_symbol duplicate_name bad_schema configure_throws)
+  add_library(broken_${case} MODULE fixtures/broken/${case}.cpp)
+  target_link_libraries(broken_${case} PRIVATE aom::sdk)
+  set_target_properties(broken_${case} PROPERTIES
+    CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+    LIBRARY_OUTPUT_DIRECTORY ${AOM_BROKEN_PLUGIN_DIR}/${case})
+  list(APPEND broken_targets broken_${case})
+endforeach()
+# A file that only pretends to be a library.
+file(WRITE ${AOM_BROKEN_PLUGIN_DIR}/not_a_library/libnot_a_library.so "this is a text file, not an ELF object\n")
+
+set(test_definitions
+  AOM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  AOM_BINARY="$<TARGET_FILE:aom>"
+  AOM_PLUGIN_DIR="${AOM_PLUGIN_OUTPUT_DIRECTORY}"
+  AOM_BROKEN_PLUGIN_DIR="${AOM_BROKEN_PLUGIN_DIR}")
+
+add_executable(aom_unit_tests
+  unit/diagnostics_test.cpp
+  unit/config_tree_test.cpp
+  unit/param_check_test.cpp
+  unit/sdk_types_test.cpp)
+target_link_libraries(aom_unit_tests PRIVATE aom::framework GTest::gtest_main)
+target_compile_definitions(aom_unit_tests PRIVATE ${test_definitions})
+gtest_discover_tests(aom_unit_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 30)
+
+add_executable(aom_integration_tests
+  integration/test_support.cpp
+  integration/config_corpus_test.cpp
+  integration/registry_test.cpp
+  integration/cli_test.cpp)
+target_link_libraries(aom_integration_tests PRIVATE aom::framework GTest::gtest_main)
+target_compile_definitions(aom_integration_tests PRIVATE ${test_definitions})
+add_dependencies(aom_integration_tests aom aom_fixtures ${broken_targets})
+gtest_discover_tests(aom_integration_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 30
+  PROPERTIES ENVIRONMENT "AOM_PLUGIN_PATH=")
+
+add_executable(aom_conformance_tests
+  conformance/conformance_support.cpp
+  conformance/any_plugin_test.cpp
+  conformance/sensing_kinds_test.cpp
+  conformance/alignment_kinds_test.cpp
+  conformance/planning_kinds_test.cpp)
+target_link_libraries(aom_conformance_tests PRIVATE aom::framework GTest::gtest_main)
+target_compile_definitions(aom_conformance_tests PRIVATE ${test_definitions})
+add_dependencies(aom_conformance_tests aom_fixtures)
+gtest_discover_tests(aom_conformance_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+
+# Installs the whole project to a temporary prefix, builds examples/ there as
+# its own CMake project and loads the result through AOM_PLUGIN_PATH with the
+# installed aom, far from this tree.
+add_test(NAME sdk.install_and_build_example_out_of_tree
+  COMMAND ${CMAKE_COMMAND} -E env bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/install_sdk_and_build_example.sh
+          ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/examples)
+set_tests_properties(sdk.install_and_build_example_out_of_tree PROPERTIES TIMEOUT 600)
+
+# No SDK header may pull in PCL, OpenCV, CGAL, MuJoCo or Boost.
+add_test(NAME sdk.headers_are_light
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/check_sdk_includes.sh ${PROJECT_SOURCE_DIR}/sdk/include)
+
+if(AOM_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

@@ -197,8 +197,8 @@ class Validator {
     const PluginEntry& entry = *found.front();
     if (isKindName(id) && entry.kind != id) {
       problems_.add(plugin_at, id + ".plugin",
-                    "'" + name + "' is a " + entry.kind + " plugin, but the slot '" + id + "' takes a " + id +
-                        " plugin (aom plugins lists them by kind)");
+                    "'" + name + "' is " + withArticle(entry.kind) + " plugin, but the slot '" + id + "' takes " +
+                        withArticle(id) + " plugin (aom plugins lists them by kind)");
       return;
     }
     InstanceConfig instance{id, key_location, &entry, {}, {}};
@@ -228,7 +228,8 @@ class Validator {
       if (instance.params.has(spec.key) || node.find(spec.key) != nullptr) continue;
       if (!spec.default_value) {
         problems_.add(instance.location, instance.id + "." + spec.key,
-                      std::string("missing required key (") + toString(spec.type) + ": " + spec.description + ")");
+                      std::string("missing required key (") + toString(spec.type) + ", " + spec.description +
+                          "); add '" + spec.key + ": VALUE' to " + instance.id);
         continue;
       }
       instance.params.set(spec.key, *spec.default_value);
@@ -238,6 +239,7 @@ class Validator {
   void readParam(InstanceConfig& instance, const ParamSpec& spec, const ConfigNode& value, const Location& key_at,
                  const std::string& dotted) {
     const Location at = value.location().line > 0 || value.location().file.rfind("--set", 0) == 0 ? value.location() : key_at;
+    if (problems_.has(at, dotted)) return;  // e.g. a failed ${VAR} expansion: one message is enough
     std::string error;
     std::optional<ParamValue> typed = toParamValue(spec, value, error);
     if (!typed) {
@@ -273,11 +275,11 @@ class Validator {
       if (target == nullptr) {
         std::vector<std::string> ids;
         for (const auto& instance : config_.instances) ids.push_back(instance.id);
-        problems_.add(ref.at, ref.dotted, "no instance '" + ref.target + "' in the config" + didYouMean(ref.target, ids) +
-                                               "; it must name a " + ref.kind + " instance");
+        problems_.add(ref.at, ref.dotted, "no instance '" + ref.target + "' in the config (it must name " +
+                                               withArticle(ref.kind) + " instance)" + didYouMean(ref.target, ids));
       } else if (target->plugin->kind != ref.kind) {
-        problems_.add(ref.at, ref.dotted, "'" + ref.target + "' is a " + target->plugin->kind + " instance, but a " +
-                                               ref.kind + " instance is needed here");
+        problems_.add(ref.at, ref.dotted, "'" + ref.target + "' is " + withArticle(target->plugin->kind) + " instance, but " +
+                                               withArticle(ref.kind) + " instance is needed here");
       } else if (ref.target == ref.from) {
         problems_.add(ref.at, ref.dotted, "an instance cannot refer to itself");
       }

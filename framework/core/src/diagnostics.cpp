@@ -18,6 +18,17 @@ void Problems::add(Location location, std::string key, std::string message) {
   items_.push_back({std::move(location), std::move(key), std::move(message)});
 }
 
+bool Problems::has(const Location& location, const std::string& key) const {
+  for (const auto& item : items_)
+    if (item.key == key && item.location.file == location.file && item.location.line == location.line) return true;
+  return false;
+}
+
+std::string withArticle(const std::string& noun) {
+  const bool vowel = !noun.empty() && std::string("aeiou").find(noun[0]) != std::string::npos;
+  return (vowel ? "an " : "a ") + noun;
+}
+
 std::vector<std::string> Problems::formatted() const {
   std::vector<std::size_t> order(items_.size());
   std::iota(order.begin(), order.end(), 0);
@@ -53,11 +64,13 @@ std::size_t editDistance(const std::string& a, const std::string& b) {
 }  // namespace
 
 std::string closestMatch(const std::string& word, const std::vector<std::string>& candidates) {
+  // Plausible typo: at most a third of the word edited (at least one edit
+  // allowed), and never the whole word ("c" is no typo of "a").
   std::string best;
-  std::size_t best_distance = std::max<std::size_t>(2, word.size() / 3) + 1;
+  std::size_t best_distance = std::max<std::size_t>(1, word.size() / 3) + 1;
   for (const auto& candidate : candidates) {
     const std::size_t distance = editDistance(word, candidate);
-    if (distance < best_distance) {
+    if (distance < best_distance && distance < word.size()) {
       best_distance = distance;
       best = candidate;
     }

@@ -96,12 +96,17 @@ std::optional<ParamValue> toParamValue(const ParamSpec& spec, const ConfigNode& 
   return std::nullopt;
 }
 
-std::string describeRule(const ParamSpec& spec) {
+std::string describeRange(const ParamSpec& spec) {
   std::string rule;
   if (spec.min_value && spec.max_value) rule = "[" + number(*spec.min_value) + ", " + number(*spec.max_value) + "]";
   else if (spec.min_value) rule = ">= " + number(*spec.min_value);
   else if (spec.max_value) rule = "<= " + number(*spec.max_value);
   if (!rule.empty() && !spec.unit.empty()) rule += " " + spec.unit;
+  return rule;
+}
+
+std::string describeRule(const ParamSpec& spec) {
+  std::string rule = describeRange(spec);
   if (!spec.choices.empty()) rule = "one of: " + joined(spec.choices);
   if (spec.length) rule += (rule.empty() ? "" : ", ") + std::to_string(*spec.length) + " elements";
   if (spec.type == ParamType::Instance) rule = "id of a " + spec.instance_kind + " instance";
@@ -112,7 +117,7 @@ std::string describeRule(const ParamSpec& spec) {
 std::string checkValueRules(const ParamSpec& spec, const ParamValue& value) {
   const auto check_number = [&](double v) -> std::string {
     if ((spec.min_value && v < *spec.min_value) || (spec.max_value && v > *spec.max_value))
-      return number(v) + " is out of range " + describeRule(spec);
+      return number(v) + " is out of range " + describeRange(spec);
     return "";
   };
   if (const auto* v = std::get_if<std::int64_t>(&value)) return check_number(double(*v));

@@ -190,8 +190,10 @@ std::vector<std::string> schemaProblems(const ParamSchema& schema) {
       problems.push_back("key '" + key + "' must be lower_snake_case");
     if (spec.key == "plugin") problems.push_back("key 'plugin' is reserved for the plugin name");
     if (!seen.insert(spec.key).second) problems.push_back("key '" + key + "' is declared twice");
-    if (spec.min_value && spec.max_value && *spec.min_value > *spec.max_value)
+    if (spec.min_value && spec.max_value && *spec.min_value > *spec.max_value) {
       problems.push_back("key '" + key + "' has an empty range");
+      continue;
+    }
     if (spec.type == ParamType::Instance && spec.instance_kind.empty())
       problems.push_back("instance key '" + key + "' names no kind");
     if (spec.default_value) {

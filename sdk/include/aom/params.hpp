@@ -5,6 +5,7 @@
 // it and hands onConfigure() a Params object holding every key with the right
 // type, in range.
 #include <cstdint>
+#include <deque>
 #include <map>
 #include <optional>
 #include <sstream>
@@ -149,7 +150,7 @@ class ParamSchema {
     return add(std::move(key), ParamType::StringList, std::move(value), "", std::move(description));
   }
 
-  const std::vector<ParamSpec>& specs() const { return specs_; }
+  const std::deque<ParamSpec>& specs() const { return specs_; }
   const ParamSpec* find(const std::string& key) const {
     for (const auto& spec : specs_)
       if (spec.key == key) return &spec;
@@ -167,7 +168,7 @@ class ParamSchema {
     specs_.push_back(std::move(spec));
     return specs_.back();
   }
-  std::vector<ParamSpec> specs_;
+  std::deque<ParamSpec> specs_;  // a deque: references returned by add() stay valid
 };
 
 /// Validated parameter values: every key of the schema, typed as declared.

@@ -25,6 +25,8 @@ class Problems {
  public:
   void add(Location location, std::string key, std::string message);
   bool empty() const { return items_.empty(); }
+  /// True when a problem was already reported for this key at this location.
+  bool has(const Location& location, const std::string& key) const;
   std::size_t size() const { return items_.size(); }
   const std::vector<Problem>& items() const { return items_; }
   std::vector<std::string> formatted() const;  ///< stable order: file, line, then insertion
@@ -37,6 +39,8 @@ class Problems {
 std::string closestMatch(const std::string& word, const std::vector<std::string>& candidates);
 /// "; did you mean 'x'?" or "".
 std::string didYouMean(const std::string& word, const std::vector<std::string>& candidates);
+/// "a camera", "an arm".
+std::string withArticle(const std::string& noun);
 std::string joined(const std::vector<std::string>& items, const std::string& separator = ", ");
 
 }  // namespace aom::core

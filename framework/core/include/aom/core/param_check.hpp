@@ -16,7 +16,9 @@ std::optional<ParamValue> toParamValue(const ParamSpec& spec, const ConfigNode& 
 /// Range, choices and list length; "" when the value obeys them.
 std::string checkValueRules(const ParamSpec& spec, const ParamValue& value);
 
-/// "[0.001, 1] m", ">= 1", "one of: a, b" ... for tables and messages.
+/// "[0.001, 1] m", ">= 1 px" or "" for numbers.
+std::string describeRange(const ParamSpec& spec);
+/// describeRange plus choices, list length, kinds: for the parameter table.
 std::string describeRule(const ParamSpec& spec);
 
 }  // namespace aom::core

@@ -1,0 +1,2 @@
+# part of extends_cycle.yaml
+extends: ../extends_cycle.yaml

@@ -1,0 +1,56 @@
+#pragma once
+// The conformance suites run against every plugin of a kind that the registry
+// finds: this build's plugins plus whatever AOM_PLUGIN_PATH adds, so a
+// researcher checks an out-of-tree plugin with
+//   AOM_PLUGIN_PATH=/my/plugins build/bin/aom_conformance_tests
+// A plugin with required parameters provides a config in
+// tests/conformance/configs/<plugin>.yaml whose instance id is the kind.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <aom/kinds.hpp>
+
+#include "aom/core/config.hpp"
+#include "aom/core/instances.hpp"
+
+namespace aom::conformance {
+
+/// Names of every plugin of `kind` found ("" kind: all plugins).
+std::vector<std::string> pluginsOfKind(const std::string& kind);
+
+/// A host with one instance of the plugin under test (id = its kind) and
+/// whatever its conformance config adds.
+class Host {
+ public:
+  explicit Host(const std::string& plugin);
+  ~Host();
+  template <class Kind>
+  Kind& get() {
+    Kind* instance = instances_->get<Kind>(Kind::kKind);
+    if (instance == nullptr) throw Error(std::string("no ") + Kind::kKind + " instance in the conformance config");
+    return *instance;
+  }
+  const core::PluginEntry& entry() const { return *entry_; }
+  /// The instance under test (id = its kind).
+  Plugin& plugin() const { return *instances_->find(entry_->kind); }
+
+ private:
+  std::string run_directory_;
+  core::PluginRegistry registry_;
+  core::RunLog log_{LogLevel::Warn};
+  std::unique_ptr<core::InstanceSet> instances_;
+  const core::PluginEntry* entry_ = nullptr;
+};
+
+/// A frame of a 128 x 257 x 119 mm box on the table, rendered exactly by the
+/// fixture camera, and the box's points (table frame) with colours and pixels.
+struct ReferenceScene {
+  RgbdFrame frame;
+  ImageMask mask;
+  PointCloud object_W;
+  Obb obb;
+};
+const ReferenceScene& referenceScene();
+
+}  // namespace aom::conformance

@@ -40,5 +40,9 @@ start=$(date +%s)
 if [[ -z "$(find /var/lib/apt/lists -maxdepth 1 -name '*Packages*' -mtime -1 2>/dev/null | head -n1)" ]]; then
   $SUDO apt-get update -q
 fi
-$SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
+if ! $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"; then
+  echo "install-deps: install failed with the current package lists; refreshing them and retrying"
+  $SUDO apt-get update -q
+  $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
 echo "install-deps: done in $(( $(date +%s) - start )) s"

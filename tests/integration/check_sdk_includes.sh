@@ -9,11 +9,12 @@ if grep -rnE '#include *[<"](pcl|opencv2?|CGAL|mujoco|boost|embree3|ceres|open3d
   echo "SDK headers must not include the libraries above" >&2
   status=1
 fi
-for header in "$sdk_include"/aom/*.hpp; do
-  if ! echo "#include <aom/$(basename "$header")>" | \
-       ${CXX:-c++} -std=c++17 -fsyntax-only -Wall -Wextra -Werror -I "$sdk_include" -I /usr/include/eigen3 -x c++ -; then
-    echo "$(basename "$header") does not compile on its own with only the SDK and Eigen" >&2
-    status=1
-  fi
-done
+export sdk_include
+compile_alone() {
+  echo "#include <aom/$(basename "$1")>" |
+    ${CXX:-c++} -std=c++17 -fsyntax-only -Wall -Wextra -Wpedantic -Werror -I "$sdk_include" -I /usr/include/eigen3 -x c++ - ||
+    { echo "$(basename "$1") does not compile on its own with only the SDK and Eigen" >&2; return 1; }
+}
+export -f compile_alone
+ls "$sdk_include"/aom/*.hpp | xargs -P "$(nproc)" -I{} bash -c 'compile_alone {}' || status=1
 exit $status

@@ -1,0 +1,34 @@
+# The two ways in: `make run` and `make test`. Both install missing Debian
+# packages first (scripts/install-deps.sh), then configure and build.
+BUILD_DIR ?= build
+JOBS ?= $(shell nproc)
+CMAKE_ARGS ?=
+AOM := $(BUILD_DIR)/bin/aom
+
+.PHONY: all deps configure build run test bench clean
+
+all: build
+
+deps:
+	@bash scripts/install-deps.sh
+
+configure: deps
+	cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release $(CMAKE_ARGS)
+
+build: configure
+	cmake --build $(BUILD_DIR) -j $(JOBS)
+
+# The default modelling job (configs/default.yaml, embedded in aom).
+run: build
+	$(AOM) run configs/default.yaml
+
+test: build
+	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+
+bench: deps
+	cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release -DAOM_BUILD_BENCHMARKS=ON $(CMAKE_ARGS)
+	cmake --build $(BUILD_DIR) -j $(JOBS)
+	@for bench in $(BUILD_DIR)/bin/aom_bench_*; do echo "== $$bench"; "$$bench" || exit 1; done
+
+clean:
+	rm -rf $(BUILD_DIR)

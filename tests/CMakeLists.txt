@@ -22,36 +22,39 @@ set(test_definitions
   AOM_PLUGIN_DIR="${AOM_PLUGIN_OUTPUT_DIRECTORY}"
   AOM_BROKEN_PLUGIN_DIR="${AOM_BROKEN_PLUGIN_DIR}")
 
-add_executable(aom_unit_tests
+# aom_test(NAME SOURCES... [DEPENDS targets...]): a GoogleTest executable run
+# from the source folder, with the paths above compiled in.
+function(aom_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE aom::framework GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE ${test_definitions})
+  if(ARG_DEPENDS)
+    add_dependencies(${name} ${ARG_DEPENDS})
+  endif()
+  # AOM_PLUGIN_PATH is cleared so that a developer's own plugins do not change the results.
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "AOM_PLUGIN_PATH=")
+endfunction()
+
+aom_test(aom_unit_tests SOURCES
   unit/diagnostics_test.cpp
   unit/config_tree_test.cpp
   unit/param_check_test.cpp
   unit/sdk_types_test.cpp)
-target_link_libraries(aom_unit_tests PRIVATE aom::framework GTest::gtest_main)
-target_compile_definitions(aom_unit_tests PRIVATE ${test_definitions})
-gtest_discover_tests(aom_unit_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 30)
 
-add_executable(aom_integration_tests
+aom_test(aom_integration_tests DEPENDS aom aom_fixtures ${broken_targets} SOURCES
   integration/test_support.cpp
   integration/config_corpus_test.cpp
   integration/registry_test.cpp
   integration/cli_test.cpp)
-target_link_libraries(aom_integration_tests PRIVATE aom::framework GTest::gtest_main)
-target_compile_definitions(aom_integration_tests PRIVATE ${test_definitions})
-add_dependencies(aom_integration_tests aom aom_fixtures ${broken_targets})
-gtest_discover_tests(aom_integration_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 30
-  PROPERTIES ENVIRONMENT "AOM_PLUGIN_PATH=")
 
-add_executable(aom_conformance_tests
+aom_test(aom_conformance_tests DEPENDS aom_fixtures SOURCES
   conformance/conformance_support.cpp
   conformance/any_plugin_test.cpp
   conformance/sensing_kinds_test.cpp
   conformance/alignment_kinds_test.cpp
   conformance/planning_kinds_test.cpp)
-target_link_libraries(aom_conformance_tests PRIVATE aom::framework GTest::gtest_main)
-target_compile_definitions(aom_conformance_tests PRIVATE ${test_definitions})
-add_dependencies(aom_conformance_tests aom_fixtures)
-gtest_discover_tests(aom_conformance_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 
 # Installs the whole project to a temporary prefix, builds examples/ there as
 # its own CMake project and loads the result through AOM_PLUGIN_PATH with the

@@ -70,16 +70,21 @@ std::string shownDefault(const ParamValue& value) {
   return text.empty() ? "\"\"" : text;
 }
 
+/// Resolves the config; prints the problems and returns false when there are any.
+bool resolveOrReport(const ConfigOptions& options, core::PluginRegistry& registry, core::ResolvedConfig& config) {
+  Problems problems;
+  config = core::resolveConfig(makeRequest(options), registry, problems);
+  if (problems.empty()) return true;
+  printProblems(problems);
+  return false;
+}
+
 }  // namespace
 
 int validateCommand(const ConfigOptions& options) {
   core::PluginRegistry registry;
-  Problems problems;
-  const core::ResolvedConfig config = core::resolveConfig(makeRequest(options), registry, problems);
-  if (!problems.empty()) {
-    printProblems(problems);
-    return kExitInvalid;
-  }
+  core::ResolvedConfig config;
+  if (!resolveOrReport(options, registry, config)) return kExitInvalid;
   std::cout << config.source << ": valid (" << config.instances.size() << " instances";
   for (std::size_t i = 0; i < config.instances.size(); ++i)
     std::cout << (i ? ", " : ": ") << config.instances[i].id << "=" << config.instances[i].plugin->name;
@@ -89,12 +94,8 @@ int validateCommand(const ConfigOptions& options) {
 
 int runCommand(const ConfigOptions& options, const std::optional<std::string>& out, const std::string& command_line) {
   core::PluginRegistry registry;
-  Problems problems;
-  const core::ResolvedConfig config = core::resolveConfig(makeRequest(options), registry, problems);
-  if (!problems.empty()) {
-    printProblems(problems);
-    return kExitInvalid;
-  }
+  core::ResolvedConfig config;
+  if (!resolveOrReport(options, registry, config)) return kExitInvalid;
   core::RunLog log;
   const auto directory = core::createRunDirectory(config, out);
   log.attachFile((directory / "aom.log").string());

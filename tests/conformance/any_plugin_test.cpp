@@ -26,7 +26,7 @@ TEST_P(AnyPlugin, IsConstructedAndConfiguredAsItsDeclaredKind) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Found, AnyPlugin, ::testing::ValuesIn(pluginsOfKind("")),
-                         [](const auto& info) { return info.param; });
+                         nameOf);
 
 }  // namespace
 }  // namespace aom::conformance

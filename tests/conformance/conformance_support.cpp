@@ -12,12 +12,7 @@ namespace fs = std::filesystem;
 namespace {
 
 std::vector<core::SearchPath> searchPaths() {
-  std::vector<core::SearchPath> paths;
-  if (const char* env = std::getenv("AOM_PLUGIN_PATH")) {
-    std::stringstream list(env);
-    for (std::string folder; std::getline(list, folder, ':');)
-      if (!folder.empty()) paths.push_back({folder, "$AOM_PLUGIN_PATH"});
-  }
+  std::vector<core::SearchPath> paths = core::PluginRegistry::environmentSearchPaths();
   paths.push_back({AOM_PLUGIN_DIR, "this build"});
   return paths;
 }

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include <aom/kinds.hpp>
 
 #include "aom/core/config.hpp"
@@ -52,5 +54,8 @@ struct ReferenceScene {
   Obb obb;
 };
 const ReferenceScene& referenceScene();
+
+/// Test names are the plugin names.
+inline std::string nameOf(const ::testing::TestParamInfo<std::string>& info) { return info.param; }
 
 }  // namespace aom::conformance

@@ -7,8 +7,6 @@
 namespace aom::conformance {
 namespace {
 
-std::string nameOf(const ::testing::TestParamInfo<std::string>& info) { return info.param; }
-
 class ArmConformance : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ArmConformance, RefusesAPushWhoseDirectionIsNotAUnitVector) {

@@ -6,8 +6,6 @@
 namespace aom::conformance {
 namespace {
 
-std::string nameOf(const ::testing::TestParamInfo<std::string>& info) { return info.param; }
-
 class WorldConformance : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(WorldConformance, TimeAdvancesByWhatIsAskedAndNegativeStepsAreRefused) {

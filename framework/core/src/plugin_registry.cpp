@@ -37,7 +37,7 @@ PluginRegistry::~PluginRegistry() = default;
 PluginRegistry::PluginRegistry(PluginRegistry&&) noexcept = default;
 PluginRegistry& PluginRegistry::operator=(PluginRegistry&&) noexcept = default;
 
-std::vector<SearchPath> PluginRegistry::defaultSearchPaths() {
+std::vector<SearchPath> PluginRegistry::environmentSearchPaths() {
   std::vector<SearchPath> paths;
   if (const char* env = std::getenv("AOM_PLUGIN_PATH")) {
     std::stringstream list(env);
@@ -45,6 +45,11 @@ std::vector<SearchPath> PluginRegistry::defaultSearchPaths() {
     while (std::getline(list, folder, ':'))
       if (!folder.empty()) paths.push_back({folder, "$AOM_PLUGIN_PATH"});
   }
+  return paths;
+}
+
+std::vector<SearchPath> PluginRegistry::defaultSearchPaths() {
+  std::vector<SearchPath> paths = environmentSearchPaths();
   boost::dll::fs::error_code error;
   const auto program = boost::dll::program_location(error);
   if (!error)

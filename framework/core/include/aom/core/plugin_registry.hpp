@@ -47,6 +47,8 @@ class PluginRegistry {
   /// running binary (bin/../lib/aom/plugins: the build tree or an install),
   /// and the compiled-in install prefix, in that order.
   static std::vector<SearchPath> defaultSearchPaths();
+  /// The folders of $AOM_PLUGIN_PATH alone.
+  static std::vector<SearchPath> environmentSearchPaths();
 
   /// Loads every `*.so` of each folder, in order; a folder that does not exist is skipped.
   void scan(const std::vector<SearchPath>& paths);

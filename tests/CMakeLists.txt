@@ -5,7 +5,8 @@ include(GoogleTest)
 # can load exactly one of them.
 set(AOM_BROKEN_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/broken)
 set(broken_targets)
-foreach(case abi_mismatch no_descriptor missing_symbol duplicate_name bad_schema configure_throws)
+foreach(case abi_mismatch no_descriptor missing_symbol duplicate_name bad_schema configure_throws
+             peeking_segmenter)
   add_library(broken_${case} MODULE fixtures/broken/${case}.cpp)
   target_link_libraries(broken_${case} PRIVATE aom::sdk)
   set_target_properties(broken_${case} PROPERTIES
@@ -70,4 +71,12 @@ add_test(NAME sdk.headers_are_light
 
 if(AOM_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+
+# The simulated world's own correctness (objects, kinematics, sensor model, physics).
+if(TARGET aom_sim_core)
+  aom_test(aom_sim_tests SOURCES
+    sim/objects_test.cpp
+    sim/wam_kinematics_test.cpp)
+  target_link_libraries(aom_sim_tests PRIVATE aom_sim_core)
 endif()

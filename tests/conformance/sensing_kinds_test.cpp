@@ -1,6 +1,7 @@
 // Contracts of the world, camera, segmenter and features kinds.
 #include <gtest/gtest.h>
 
+#include "aom/core/ground_truth_access.hpp"
 #include "conformance_support.hpp"
 
 namespace aom::conformance {
@@ -20,7 +21,7 @@ TEST_P(WorldConformance, TimeAdvancesByWhatIsAskedAndNegativeStepsAreRefused) {
 
 TEST_P(WorldConformance, GroundTruthWhenPresentIsRigidAndItsMeshIndexesItsVertices) {
   Host host(GetParam());
-  const GroundTruth* truth = host.get<World>().groundTruth();
+  const GroundTruth* truth = GroundTruthAccess::of(host.get<World>());
   if (truth == nullptr) GTEST_SKIP() << "this world has no ground truth";
   EXPECT_TRUE(isRigid(truth->objectPose()));
   const TriangleMesh mesh = truth->objectMesh();

@@ -102,6 +102,15 @@ TEST(Registry, RefusesAPluginWhoseSchemaBreaksItsOwnRules) {
             "rule: 2 is out of range [0, 1]");
 }
 
+TEST(Registry, RefusesAPipelinePluginThatAsksForAWorld) {
+  PluginRegistry registry;
+  registry.loadLibrary(broken("peeking_segmenter"));
+  EXPECT_TRUE(registry.plugins().empty());
+  EXPECT_EQ(onlyProblem(registry),
+            "plugin 'peeking_segmenter' refused: a segmenter plugin may not refer to a world ('world'): ground truth "
+            "is for evaluation only");
+}
+
 TEST(Registry, ReportsTwoPluginsOfOneNameWithBothPathsAndConfigsNamingItAreRefused) {
   PluginRegistry registry;
   registry.scan({{AOM_PLUGIN_DIR, "build"}, {broken("duplicate_name").parent_path(), "test"}});

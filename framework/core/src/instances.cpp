@@ -2,7 +2,11 @@
 
 #include <algorithm>
 
+#include <aom/world.hpp>
+
 namespace aom::core {
+
+bool mayReachWorld(const std::string& kind) { return kind == "world" || kind == "camera" || kind == "arm"; }
 
 std::uint64_t instanceSeed(std::uint64_t run_seed, const std::string& id) {
   std::uint64_t hash = 1469598103934665603ull;  // FNV-1a
@@ -15,11 +19,12 @@ std::uint64_t instanceSeed(std::uint64_t run_seed, const std::string& id) {
 
 class InstanceSet::InstanceContext final : public Context {
  public:
-  InstanceContext(const InstanceSet& owner, std::string id, std::string plugin, RunLog& log, std::string run_directory,
-                  std::uint64_t seed, TimingTotals& timings)
+  InstanceContext(const InstanceSet& owner, std::string id, std::string plugin, std::string kind, RunLog& log,
+                  std::string run_directory, std::uint64_t seed, TimingTotals& timings)
       : owner_(owner),
         id_(std::move(id)),
         plugin_(std::move(plugin)),
+        kind_(std::move(kind)),
         logger_(log, id_),
         run_directory_(std::move(run_directory)),
         seed_(seed),
@@ -37,12 +42,18 @@ class InstanceSet::InstanceContext final : public Context {
   }
 
  protected:
-  Plugin* findInstance(const std::string& id) override { return owner_.find(id); }
+  Plugin* findInstance(const std::string& id) override {
+    Plugin* plugin = owner_.find(id);
+    if (plugin != nullptr && std::string(plugin->kind()) == World::kKind && !mayReachWorld(kind_))
+      throw ConfigError(id, "a " + kind_ + " plugin may not reach a world: ground truth is for evaluation only");
+    return plugin;
+  }
 
  private:
   const InstanceSet& owner_;
   std::string id_;
   std::string plugin_;
+  std::string kind_;
   InstanceLogger logger_;
   std::string run_directory_;
   std::uint64_t seed_;
@@ -57,7 +68,7 @@ InstanceSet::InstanceSet(const ResolvedConfig& config, const PluginRegistry& reg
     const PluginEntry& entry = *instance.plugin;
     Slot slot;
     slot.id = instance.id;
-    slot.context = std::make_unique<InstanceContext>(*this, instance.id, entry.name, log, run_directory,
+    slot.context = std::make_unique<InstanceContext>(*this, instance.id, entry.name, entry.kind, log, run_directory,
                                                      instanceSeed(config.seed, instance.id), timings_);
     const std::string what = "instance '" + instance.id + "' (plugin " + entry.name + " from " + entry.library.string() + ")";
     try {

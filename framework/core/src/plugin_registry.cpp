@@ -11,6 +11,7 @@
 
 #include <aom/kinds.hpp>
 
+#include "aom/core/instances.hpp"
 #include "aom/core/param_check.hpp"
 
 #ifndef AOM_INSTALL_PLUGIN_DIR
@@ -101,6 +102,16 @@ std::string descriptorProblem(const PluginDescriptor* d) {
   return "";
 }
 
+/// Pipeline plugins must not be able to name a world (and so its ground truth).
+std::string worldReferenceProblem(const PluginEntry& entry) {
+  if (mayReachWorld(entry.kind)) return "";
+  for (const auto& spec : entry.schema.specs())
+    if (spec.type == ParamType::Instance && spec.instance_kind == "world")
+      return "a " + entry.kind + " plugin may not refer to a world ('" + spec.key +
+             "'): ground truth is for evaluation only";
+  return "";
+}
+
 }  // namespace
 
 void PluginRegistry::loadLibrary(const fs::path& file) {
@@ -138,6 +149,10 @@ void PluginRegistry::loadLibrary(const fs::path& file) {
       entry.schema = d->parameters();
     } catch (const std::exception& e) {
       refuse(file, "plugin '" + entry.name + "' refused: its parameters() threw: " + e.what());
+      continue;
+    }
+    if (const std::string problem = worldReferenceProblem(entry); !problem.empty()) {
+      refuse(file, "plugin '" + entry.name + "' refused: " + problem);
       continue;
     }
     if (const auto problems = schemaProblems(entry.schema); !problems.empty()) {

@@ -1,23 +1,16 @@
 #pragma once
 // Kind "world": a simulated environment (object, table, physics). It owns the
-// ground truth, which only evaluation may read, never the pipeline.
+// ground truth, which only evaluation may read, never the pipeline (see
+// ground_truth.hpp for how that is enforced).
 #include <cmath>
 #include <string>
 
+#include "ground_truth.hpp"
 #include "kind_checks.hpp"
 #include "plugin.hpp"
 #include "types.hpp"
 
 namespace aom {
-
-/// What a simulation knows exactly. For evaluation only.
-class GroundTruth {
- public:
-  virtual ~GroundTruth() = default;
-  virtual Pose3 objectPose() const = 0;          ///< T_W_O now
-  virtual TriangleMesh objectMesh() const = 0;   ///< in the object frame O
-  virtual std::string objectName() const = 0;
-};
 
 class World : public Plugin {
  public:
@@ -32,13 +25,15 @@ class World : public Plugin {
   }
   /// Simulated time in seconds since the world was configured.
   double time() const { return doTime(); }
-  /// Exact state for evaluation; nullptr when the world has none.
-  const GroundTruth* groundTruth() const { return doGroundTruth(); }
 
  protected:
   virtual void doAdvance(double seconds) = 0;
   virtual double doTime() const = 0;
+  /// Exact state for evaluation; nullptr when the world has none.
   virtual const GroundTruth* doGroundTruth() const { return nullptr; }
+
+ private:
+  friend class GroundTruthAccess;
 };
 
 namespace kinds { using world = World; }

@@ -36,6 +36,10 @@ class InstanceError : public Error {
   std::string id_;
 };
 
+/// Only simulated devices (worlds, cameras, arms) may hold a world: the
+/// pipeline's plugins never reach ground truth.
+bool mayReachWorld(const std::string& kind);
+
 /// Seed of one instance: splitmix64 of the run seed mixed with a hash of the id.
 std::uint64_t instanceSeed(std::uint64_t run_seed, const std::string& id);
 

@@ -3,6 +3,7 @@
 find_package(yaml-cpp REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 
 add_library(aom_framework STATIC
   core/src/diagnostics.cpp
@@ -31,7 +32,8 @@ configure_file(app/embedded_config.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_c
 add_executable(aom
   app/main.cpp
   app/commands.cpp
+  app/sim_preview.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_config.cpp)
 target_include_directories(aom PRIVATE app)
-target_link_libraries(aom PRIVATE aom::framework CLI11::CLI11)
+target_link_libraries(aom PRIVATE aom::framework CLI11::CLI11 opencv_core opencv_imgproc opencv_imgcodecs)
 install(TARGETS aom RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT host)

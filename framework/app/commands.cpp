@@ -70,7 +70,8 @@ std::string shownDefault(const ParamValue& value) {
   return text.empty() ? "\"\"" : text;
 }
 
-/// Resolves the config; prints the problems and returns false when there are any.
+}  // namespace
+
 bool resolveOrReport(const ConfigOptions& options, core::PluginRegistry& registry, core::ResolvedConfig& config) {
   Problems problems;
   config = core::resolveConfig(makeRequest(options), registry, problems);
@@ -78,8 +79,6 @@ bool resolveOrReport(const ConfigOptions& options, core::PluginRegistry& registr
   printProblems(problems);
   return false;
 }
-
-}  // namespace
 
 int validateCommand(const ConfigOptions& options) {
   core::PluginRegistry registry;

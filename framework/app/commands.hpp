@@ -21,8 +21,21 @@ struct ConfigOptions {
 
 int runCommand(const ConfigOptions& options, const std::optional<std::string>& out, const std::string& command_line);
 int validateCommand(const ConfigOptions& options);
+/// Settles the world and writes what the camera sees, then again after each of `pushes` pushes.
+int simPreviewCommand(const ConfigOptions& options, const std::string& out, int pushes);
 int pluginsCommand(const std::string& name, const std::vector<std::string>& plugin_paths);
 
 const char* embeddedDefaultConfig();
+
+}  // namespace aom::app
+
+namespace aom::core {
+class PluginRegistry;
+struct ResolvedConfig;
+}  // namespace aom::core
+
+namespace aom::app {
+/// Resolves the config; prints every problem and returns false when there are any.
+bool resolveOrReport(const ConfigOptions& options, core::PluginRegistry& registry, core::ResolvedConfig& config);
 
 }  // namespace aom::app

@@ -39,6 +39,14 @@ int main(int argc, char** argv) {
   auto* validate = app.add_subcommand("validate", "check a config without constructing anything");
   addConfigOptions(*validate, validate_options, true);
 
+  aom::app::ConfigOptions preview_options;
+  std::string preview_out;
+  int preview_pushes = 0;
+  auto* preview = app.add_subcommand("sim-preview", "settle the simulated world and write what the camera sees");
+  addConfigOptions(*preview, preview_options, true);
+  preview->add_option("--out", preview_out, "folder for rgb.png, depth.png, cloud.ply")->required();
+  preview->add_option("--pushes", preview_pushes, "also after each of N pushes")->check(CLI::Range(0, 1000));
+
   std::string plugin_name;
   std::vector<std::string> plugin_paths;
   auto* plugins = app.add_subcommand("plugins", "list plugins, or print one plugin's parameter table");
@@ -64,6 +72,7 @@ int main(int argc, char** argv) {
       return aom::app::runCommand(run_options, out.empty() ? std::nullopt : std::optional<std::string>(out), command_line);
     }
     if (*validate) return aom::app::validateCommand(validate_options);
+    if (*preview) return aom::app::simPreviewCommand(preview_options, preview_out, preview_pushes);
     if (*plugins) return aom::app::pluginsCommand(plugin_name, plugin_paths);
   } catch (const std::exception& e) {
     std::cerr << "aom: " << e.what() << "\n";

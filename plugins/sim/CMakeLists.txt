@@ -1,0 +1,28 @@
+# The simulated world: MuJoCo physics, an Embree-rendered Kinect v1 and a
+# floating parallel-jaw gripper with Barrett WAM reachability.
+# aom_sim_core holds the pieces (objects, kinematics, sensor model, renderer,
+# MuJoCo scene) so that tests link them directly; the plugin library wraps them.
+find_package(mujoco 2.2 REQUIRED)
+find_package(embree 3 REQUIRED)
+find_package(orocos_kdl REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+
+add_library(aom_sim_core STATIC
+  objects_generated.cpp
+  objects_builder.cpp
+  objects_paint.cpp
+  objects_image.cpp
+  mesh_io.cpp
+  wam_kinematics.cpp
+  decor.cpp
+  physics.cpp
+  renderer.cpp)
+target_include_directories(aom_sim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+target_link_libraries(aom_sim_core
+  PUBLIC aom::sdk
+  PRIVATE mujoco::mujoco embree ${orocos_kdl_LIBRARIES} opencv_core opencv_imgproc opencv_imgcodecs)
+set_target_properties(aom_sim_core PROPERTIES POSITION_INDEPENDENT_CODE ON
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+
+# The plugins: mujoco_world, sim_kinect_v1, sim_arm.
+aom_add_plugin(aom_sim SOURCES world_plugin.cpp camera_plugin.cpp arm_plugin.cpp LINK_LIBRARIES aom_sim_core)

@@ -1,0 +1,300 @@
+// sim_arm: pushes and support changes carried out by the world's floating
+// gripper through physics; reachability and path cost from a Barrett WAM model.
+#include <random>
+
+#include <aom/arm.hpp>
+#include <aom/world.hpp>
+
+#include "sim_world.hpp"
+#include "wam_kinematics.hpp"
+
+namespace aom::sim {
+
+namespace {
+
+Eigen::Vector3d vector3(const std::vector<double>& v) { return {v[0], v[1], v[2]}; }
+
+/// A gripper pose of a plan, named for messages.
+struct Waypoint {
+  const char* name;
+  Pose3 T_W_G;
+  double speed_scale = 1.0;
+};
+
+/// Gripper orientation with its fingers along `approach` and its closing axis along `closing`.
+Eigen::Matrix3d gripperRotation(const Eigen::Vector3d& approach, const Eigen::Vector3d& closing) {
+  const Eigen::Vector3d z = approach.normalized();
+  const Eigen::Vector3d y = (closing - closing.dot(z) * z).normalized();
+  Eigen::Matrix3d R;
+  R << y.cross(z), y, z;
+  return R;
+}
+
+Pose3 pose(const Eigen::Matrix3d& R, const Eigen::Vector3d& t) {
+  Pose3 p = Pose3::Identity();
+  p.linear() = R;
+  p.translation() = t;
+  return p;
+}
+
+/// The plan of a support change in the table frame, from the estimated OBB.
+struct GraspPlan {
+  std::vector<Waypoint> reach;  ///< to the grasp
+  Pose3 grasp, lifted, rotated, placed, retreat;
+  double open_width = 0.0;
+  Eigen::Vector3d support_normal_W;  ///< the side that must face down, before the change
+  std::string problem;               ///< why no plan exists
+};
+
+class SimArm final : public Arm, private MotionCostModel {
+ public:
+  static constexpr const char* kSummary = "world's floating gripper through physics; WAM 7-DoF reach and path cost";
+
+  static ParamSchema parameters() {
+    ParamSchema s;
+    s.instance("world", "world", "world", "the mujoco_world whose gripper this arm drives");
+    s.reals("base_position", {0.0, -0.45, 0.3}, "m", "WAM shoulder (DH base frame) in the table frame").elements(3);
+    s.real("base_yaw_deg", 90.0, "deg", "WAM base rotation about the table normal (90: facing +y)").range(-360, 360);
+    s.real("tool_length", 0.18, "m", "WAM flange to the finger tips").range(0.0, 0.5);
+    s.flag("check_reach", true, "refuse actions the WAM cannot reach (IK at every waypoint)");
+    s.real("speed", 0.15, "m/s", "gripper speed in free space").range(0.01, 1.0);
+    s.real("push_speed", 0.05, "m/s", "gripper speed while pushing or placing").range(0.005, 0.5);
+    s.real("angular_speed", 1.2, "rad/s", "gripper rotation speed").range(0.05, 6.0);
+    s.real("clearance", 0.03, "m", "distance kept before contact and after release").range(0.005, 0.2);
+    s.real("safe_height", 0.25, "m", "height of free-space moves above the table").range(0.05, 1.0);
+    s.real("push_noise", 0.0, "m", "std of a random offset of every push contact (robustness runs)").range(0, 0.05);
+    return s;
+  }
+
+ protected:
+  void onConfigure(const Params& params, Context& context) override {
+    world_ = &simWorldOf(context.instance<World>(params.text("world")), "world", params.text("world"));
+    Pose3 base(Eigen::AngleAxisd(params.real("base_yaw_deg") * M_PI / 180, Eigen::Vector3d::UnitZ()));
+    base.translation() = vector3(params.reals("base_position"));
+    wam_ = std::make_unique<WamKinematics>(base, params.real("tool_length"));
+    check_reach_ = params.flag("check_reach");
+    speed_ = params.real("speed");
+    push_speed_ = params.real("push_speed");
+    angular_speed_ = params.real("angular_speed");
+    clearance_ = params.real("clearance");
+    safe_height_ = params.real("safe_height");
+    push_noise_ = params.real("push_noise");
+    rng_.seed(context.seed());
+    if (check_reach_ && !reachableAnywhere())
+      throw ConfigError("base_position", "from this base the WAM reaches no point above the table centre; move the base "
+                                         "within ~0.9 m of the object");
+  }
+
+  const MotionCostModel* doMotionCost() const override { return this; }
+
+  ActionResult doPush(const PushAction& requested) override {
+    PushAction action = requested;
+    if (push_noise_ > 0.0) {
+      std::normal_distribution<double> offset(0.0, push_noise_);
+      action.contact_W += Eigen::Vector3d(offset(rng_), offset(rng_), 0.0);
+    }
+    const std::vector<Waypoint> plan = pushPlan(action);
+    if (const MotionEstimate reach = estimatePath(plan); !reach.reachable) return failure(reach.reason);
+    Physics& physics = world_->physics();
+    const Pose3 before = physics.objectPose();
+    physics.setOpening(0.0, 0.3);
+    bool touched = false;
+    for (const Waypoint& w : plan) {
+      const MotionReport report = physics.moveGripper(w.T_W_G, speed_ * w.speed_scale, angular_speed_);
+      touched |= report.touched_object;
+      if (report.unstable) return failure("physics unstable during '" + std::string(w.name) + "'");
+    }
+    physics.settle(1.0);
+    if (!touched) return failure("no contact: the gripper never touched the object");
+    if (std::string problem = objectProblem(); !problem.empty()) return failure(problem);
+    const Eigen::Vector3d down_O = before.linear().transpose() * -Eigen::Vector3d::UnitZ();
+    if ((physics.objectPose().linear() * down_O).dot(-Eigen::Vector3d::UnitZ()) < std::cos(20.0 * M_PI / 180.0))
+      return failure("object fell or tipped: it no longer stands on the side it stood on");
+    return {true, "pushed", physics.time(), Pose3::Identity()};
+  }
+
+  ActionResult doChangeSupport(const SupportChangeAction& action) override {
+    const GraspPlan plan = graspPlan(action);
+    if (!plan.problem.empty()) return failure(plan.problem);
+    if (const MotionEstimate reach = estimatePath(allWaypoints(plan)); !reach.reachable) return failure(reach.reason);
+    Physics& physics = world_->physics();
+    const Pose3 T_W_O_before = physics.objectPose();
+    // The side to put down, in the object's own frame (checked against the truth afterwards).
+    const Eigen::Vector3d support_O = T_W_O_before.linear().transpose() * plan.support_normal_W;
+
+    physics.setOpening(plan.open_width, 0.4);
+    for (const Waypoint& w : plan.reach)
+      if (physics.moveGripper(w.T_W_G, speed_ * w.speed_scale, angular_speed_).unstable) return failure("physics unstable");
+    physics.setOpening(0.0, 0.8);
+    if (physics.fingerOpening() < 0.005) return failure("grasp slipped: nothing between the fingers after closing");
+    physics.moveGripper(plan.lifted, push_speed_, angular_speed_);
+    if (physics.objectPose().translation().z() < T_W_O_before.translation().z() + 0.02)
+      return failure("grasp slipped: the object stayed on the table when lifted");
+    physics.moveGripper(plan.rotated, speed_, angular_speed_ * 0.5);
+    physics.moveGripper(plan.placed, push_speed_, angular_speed_);
+    physics.setOpening(plan.open_width, 0.6);
+    physics.moveGripper(plan.retreat, push_speed_, angular_speed_);
+    park();
+    physics.settle(2.0);
+    if (std::string problem = onTableProblem(); !problem.empty()) return failure(problem);
+    const Eigen::Vector3d down_now = physics.objectPose().linear() * support_O;
+    if (down_now.dot(-Eigen::Vector3d::UnitZ()) < std::cos(25.0 * M_PI / 180.0))
+      return failure("object fell or tipped: the requested side does not face the table");
+    ActionResult result{true, "support changed: " + action.task.name(), physics.time(), Pose3::Identity()};
+    result.intended_motion_W = plan.placed * plan.grasp.inverse();
+    return result;
+  }
+
+ private:
+  // --- plans -------------------------------------------------------------
+
+  std::vector<Waypoint> pushPlan(const PushAction& a) const {
+    const Eigen::Vector3d dir = Eigen::Vector3d(a.direction_W.x(), a.direction_W.y(), 0.0).normalized();
+    const Eigen::Matrix3d R = gripperRotation(-Eigen::Vector3d::UnitZ(), dir);
+    const double thickness = world_->physics().config().gripper.finger_thickness;
+    const double tip_z = std::max(0.004, a.contact_W.z() - 0.02);  // the pads straddle the contact height
+    const Eigen::Vector3d pre = Eigen::Vector3d(a.contact_W.x(), a.contact_W.y(), tip_z) - dir * (thickness + clearance_);
+    const Eigen::Vector3d end = pre + dir * (clearance_ + a.distance);
+    const Eigen::Vector3d up(0, 0, safe_height_);
+    return {{"above the push", pose(R, Eigen::Vector3d(pre.x(), pre.y(), 0) + up)},
+            {"before contact", pose(R, pre)},
+            {"push", pose(R, end), push_speed_ / speed_},
+            {"back off", pose(R, end - dir * clearance_)},
+            {"lift", pose(R, Eigen::Vector3d(end.x(), end.y(), 0) + up)},
+            {"park", world_->physics().config().gripper_park}};
+  }
+
+  GraspPlan graspPlan(const SupportChangeAction& action) const {
+    GraspPlan plan;
+    const Obb& obb = action.obb;
+    const Eigen::Matrix3d R_W_B = obb.T_W_B.linear();
+    const Eigen::Vector3d n1_B = sideNormal(action.task.approach), n2_B = sideNormal(action.task.support);
+    const int approach_axis = int(action.task.approach) / 2, support_axis = int(action.task.support) / 2;
+    // The closing axis is horizontal (an OBB x or y axis), across the approach and the support normals.
+    int closing_axis = -1;
+    for (const int axis : {0, 1})
+      if (axis != approach_axis && axis != support_axis &&
+          (closing_axis < 0 || obb.extents[axis] < obb.extents[closing_axis]))
+        closing_axis = axis;
+    const GripperConfig& gripper = world_->physics().config().gripper;
+    if (closing_axis < 0) {
+      plan.problem = "unreachable: no horizontal closing axis for task " + action.task.name();
+      return plan;
+    }
+    if (obb.extents[closing_axis] > gripper.max_opening - 0.01) {
+      plan.problem = "unreachable: the object is " + std::to_string(obb.extents[closing_axis]) +
+                     " m wide across the fingers; the gripper opens to " + std::to_string(gripper.max_opening) + " m";
+      return plan;
+    }
+    const Eigen::Vector3d n1 = R_W_B * n1_B, closing = R_W_B.col(closing_axis);
+    plan.support_normal_W = R_W_B * n2_B;
+    plan.open_width = std::min(gripper.max_opening, obb.extents[closing_axis] + 0.04);
+
+    // Finger tips reach into the object from the approach side, by up to 70 % of the finger.
+    const double half_depth = obb.extents[approach_axis] / 2;
+    const double depth = std::min(0.7 * gripper.finger_length, half_depth);
+    const Eigen::Vector3d g_B = n1_B * (half_depth - depth);
+    Eigen::Vector3d g = obb.T_W_B * g_B;
+    g.z() = std::max(g.z(), gripper.finger_width / 2 + 0.005);
+    const Eigen::Matrix3d R_grasp = gripperRotation(-n1, closing);
+    plan.grasp = pose(R_grasp, g);
+    const Eigen::Vector3d pre = g + n1 * (0.06 + clearance_);
+    plan.reach = {{"above the grasp", pose(R_grasp, Eigen::Vector3d(pre.x(), pre.y(), std::max(pre.z(), safe_height_)))},
+                  {"before the grasp", pose(R_grasp, pre)},
+                  {"grasp", plan.grasp, push_speed_ / speed_}};
+
+    const double lift = 0.5 * obb.extents.norm() + 0.03;
+    plan.lifted = pose(R_grasp, g + Eigen::Vector3d(0, 0, lift));
+    // Rotate about the closing axis so that the support side faces down.
+    const Eigen::Vector3d axis = closing.normalized();
+    const Eigen::Vector3d from = plan.support_normal_W, to = -Eigen::Vector3d::UnitZ();
+    const double angle = std::atan2(axis.dot(from.cross(to)), from.dot(to));
+    const Eigen::Matrix3d R_rot = Eigen::AngleAxisd(angle, axis).toRotationMatrix();
+    plan.rotated = pose(R_rot * R_grasp, plan.lifted.translation());
+    // After the turn the support face lies this far below the tool point.
+    const double below = obb.extents[support_axis] / 2 - g_B.dot(n2_B);
+    plan.placed = pose(R_rot * R_grasp, Eigen::Vector3d(g.x(), g.y(), below + 0.004));
+    const Eigen::Vector3d back = -(R_rot * R_grasp).col(2);
+    plan.retreat = pose(R_rot * R_grasp, plan.placed.translation() + back * 0.08 + Eigen::Vector3d(0, 0, 0.02));
+    return plan;
+  }
+
+  std::vector<Waypoint> allWaypoints(const GraspPlan& plan) const {
+    std::vector<Waypoint> all = plan.reach;
+    all.push_back({"lift", plan.lifted});
+    all.push_back({"turn", plan.rotated});
+    all.push_back({"place", plan.placed});
+    all.push_back({"retreat", plan.retreat});
+    return all;
+  }
+
+  // --- reach and cost ------------------------------------------------------
+
+  MotionEstimate estimatePath(const std::vector<Waypoint>& plan) const {
+    if (!check_reach_) return {true, 0.0, ""};
+    std::vector<Pose3> poses;
+    for (const auto& w : plan)
+      if (std::string(w.name) != "park") poses.push_back(w.T_W_G);
+    const auto path = wam_->path(poses, WamKinematics::home());
+    if (!path.reachable)
+      return {false, 0.0, std::string("unreachable: the WAM has no joint solution for '") + plan[path.failed_waypoint].name + "'"};
+    return {true, path.cost, ""};
+  }
+
+  MotionEstimate estimatePush(const PushAction& action) const override { return estimatePath(pushPlan(action)); }
+  MotionEstimate estimateSupportChange(const SupportChangeAction& action) const override {
+    const GraspPlan plan = graspPlan(action);
+    if (!plan.problem.empty()) return {false, 0.0, plan.problem};
+    return estimatePath(allWaypoints(plan));
+  }
+
+  bool reachableAnywhere() const {
+    const Eigen::Matrix3d down = gripperRotation(-Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX());
+    for (const double z : {0.1, 0.2, 0.3})
+      if (wam_->inverse(pose(down, Eigen::Vector3d(0, 0, z)), WamKinematics::home())) return true;
+    return false;
+  }
+
+  // --- outcome -----------------------------------------------------------
+
+  std::string onTableProblem() const {
+    const Pose3 T = world_->physics().objectPose();
+    const Eigen::Vector2d half = world_->physics().config().table_size / 2;
+    if (std::abs(T.translation().x()) > half.x() || std::abs(T.translation().y()) > half.y() || T.translation().z() < -0.02)
+      return "object left the table";
+    return "";
+  }
+
+  std::string objectProblem() const {
+    if (std::string problem = onTableProblem(); !problem.empty()) return problem;
+    if (world_->physics().objectSpeed() > 0.05) return "object fell or tipped: still moving after the push";
+    return "";
+  }
+
+  ActionResult failure(const std::string& reason) {
+    park();
+    world_->physics().settle(1.0);
+    log().warn(reason);
+    return {false, reason, 0.0, Pose3::Identity()};
+  }
+
+  void park() {
+    Physics& physics = world_->physics();
+    const Pose3 now = physics.gripperPose();
+    physics.moveGripper(pose(now.linear(), Eigen::Vector3d(now.translation().x(), now.translation().y(), safe_height_)),
+                        speed_, angular_speed_);
+    physics.moveGripper(physics.config().gripper_park, speed_, angular_speed_);
+  }
+
+  SimWorld* world_ = nullptr;
+  std::unique_ptr<WamKinematics> wam_;
+  bool check_reach_ = true;
+  double speed_ = 0.15, push_speed_ = 0.05, angular_speed_ = 1.2, clearance_ = 0.03, safe_height_ = 0.25, push_noise_ = 0.0;
+  std::mt19937_64 rng_;
+};
+
+}  // namespace
+
+AOM_PLUGIN(arm, SimArm, "sim_arm")
+
+}  // namespace aom::sim

@@ -1,0 +1,56 @@
+#pragma once
+// The Kinect v1 depth sensor model: axial noise after Nguyen, Izadi & Lovell
+// (2012), lateral noise, disparity quantisation, range and incidence limits,
+// dropouts at depth discontinuities, RGB noise and RGB-to-depth misalignment.
+// Every term is a parameter; `enabled = false` gives exact depth.
+#include <cmath>
+#include <random>
+
+namespace aom::sim {
+
+struct KinectNoise {
+  bool enabled = true;
+  double lateral_sigma_px = 0.8;       ///< ray jitter, pixels (Nguyen 2012: ~0.8 px)
+  double baseline_m = 0.075;           ///< IR projector to IR camera
+  double disparity_focal_px = 580.0;   ///< focal length of the IR camera
+  double disparity_step_px = 0.125;    ///< 1/8 px sub-pixel disparity resolution
+  double min_range_m = 0.5;
+  double max_range_m = 4.0;
+  double max_incidence_rad = 78.0 * M_PI / 180.0;
+  double edge_jump_m = 0.03;           ///< a neighbour this much farther/closer marks a depth edge
+  double edge_dropout_probability = 0.6;
+  double rgb_sigma = 2.0;              ///< 8-bit levels
+  int rgb_offset_u_px = 1;             ///< the RGB image is this many pixels off the depth image
+  int rgb_offset_v_px = 0;
+};
+
+/// Standard deviation of the depth error, metres, at depth z (m) and
+/// incidence angle theta (rad, 0 = fronto-parallel), Nguyen et al. 2012, eq. 5.
+inline double axialSigma(double z, double theta) {
+  const double base = 0.0012 + 0.0019 * (z - 0.4) * (z - 0.4);
+  const double angular = theta <= 0.0 ? 0.0 : 0.0001 / std::sqrt(z) * theta * theta / ((M_PI_2 - theta) * (M_PI_2 - theta));
+  return base + angular;
+}
+
+/// Depth after rounding the disparity f*b/z to the sensor's sub-pixel step.
+inline double quantiseDepth(double z, const KinectNoise& model) {
+  const double fb = model.disparity_focal_px * model.baseline_m;
+  const double steps = std::round(fb / z / model.disparity_step_px);
+  return steps <= 0.0 ? INFINITY : fb / (steps * model.disparity_step_px);
+}
+
+/// Depth step between two neighbouring quantisation levels at depth z.
+inline double quantisationStep(double z, const KinectNoise& model) {
+  return z * z * model.disparity_step_px / (model.disparity_focal_px * model.baseline_m);
+}
+
+/// One measured depth from the true depth and incidence, or NaN for no return.
+template <class Rng>
+float measureDepth(double z, double theta, const KinectNoise& model, Rng& rng) {
+  if (!model.enabled) return float(z);
+  if (z < model.min_range_m || z > model.max_range_m || theta > model.max_incidence_rad) return NAN;
+  std::normal_distribution<double> noise(0.0, axialSigma(z, theta));
+  return float(quantiseDepth(z + noise(rng), model));
+}
+
+}  // namespace aom::sim

@@ -1,0 +1,85 @@
+#pragma once
+// The MuJoCo side of the simulated world: a table, the object as a free body
+// with convex collision parts, and a floating parallel-jaw gripper driven
+// through a mocap weld, so that it moves the object only through contacts.
+// MuJoCo stays inside physics.cpp.
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "object_model.hpp"
+
+namespace aom::sim {
+
+struct GripperConfig {
+  double max_opening = 0.15;     ///< metres between the finger pads, fully open
+  double finger_length = 0.09;   ///< along the approach axis
+  double finger_width = 0.025;   ///< across the approach and closing axes
+  double finger_thickness = 0.012;
+  double force_limit = 40.0;     ///< newtons per finger
+  double friction = 1.0;         ///< rubber pads
+};
+
+struct PhysicsConfig {
+  Eigen::Vector2d table_size{1.2, 0.8};  ///< x, y, metres; top at z = 0
+  double table_height = 0.75;            ///< top above the floor
+  double table_friction = 0.4;
+  double object_friction = 0.5;
+  double object_mass = 0.5;
+  Eigen::Vector3d object_start{0.0, 0.0, 0.0};  ///< x, y on the table and yaw (rad)
+  double timestep = 0.002;
+  double friction_jitter = 0.0;  ///< friction scaled by U(1-j, 1+j) per seed
+  std::uint64_t seed = 0;
+  GripperConfig gripper;
+  Pose3 gripper_park = Pose3::Identity();  ///< where the gripper waits, out of the way
+};
+
+/// Pose and box half extents of one gripper geom, for rendering.
+struct GripperPart {
+  Pose3 T_W_P = Pose3::Identity();
+  Eigen::Vector3d half_extents = Eigen::Vector3d::Zero();
+};
+
+struct MotionReport {
+  bool touched_object = false;  ///< the gripper touched the object during the motion
+  bool unstable = false;        ///< MuJoCo flagged the simulation as diverging
+};
+
+class Physics {
+ public:
+  Physics(const PhysicsConfig& config, const ObjectModel& object);
+  ~Physics();
+  Physics(const Physics&) = delete;
+  Physics& operator=(const Physics&) = delete;
+
+  /// Steps until the object rests (or `max_seconds` of simulated time pass).
+  void settle(double max_seconds = 3.0);
+  void advance(double seconds);
+  double time() const;
+
+  Pose3 objectPose() const;          ///< T_W_O
+  double objectSpeed() const;        ///< linear speed plus 0.1 m/rad times angular speed
+  Pose3 gripperPose() const;         ///< tool point between the finger tips, z along the fingers
+  double fingerOpening() const;      ///< metres between the pads
+  std::vector<GripperPart> gripperParts() const;
+
+  /// Moves the gripper's target along a straight line (position and slerped
+  /// orientation) at the given speeds while the physics runs, then lets it settle.
+  MotionReport moveGripper(const Pose3& target, double speed, double angular_speed);
+  /// Drives the fingers to `opening` and waits `seconds` for them to get there.
+  MotionReport setOpening(double opening, double seconds = 0.6);
+  /// Puts the gripper straight back to its park pose (no physics in between:
+  /// for resets after a failed action only).
+  void parkGripper();
+
+  const PhysicsConfig& config() const { return config_; }
+  std::string modelXml() const;  ///< the generated MJCF, for debugging
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  PhysicsConfig config_;
+};
+
+}  // namespace aom::sim

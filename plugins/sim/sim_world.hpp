@@ -1,0 +1,32 @@
+#pragma once
+// What the simulated devices of this library (sim_kinect_v1, sim_arm) reach
+// inside mujoco_world. Library-internal: the SDK's World interface does not
+// carry it, and the host never hands a world to pipeline plugins.
+#include <memory>
+#include <vector>
+
+#include "object_model.hpp"
+#include "physics.hpp"
+
+namespace aom::sim {
+
+/// A static, textured, drawn-only part of the scene (table, floor, paper sheets).
+struct Decor {
+  RenderMesh mesh;  ///< in the table frame
+  std::shared_ptr<const Texture> texture;
+  Rgb color;
+};
+
+class SimWorld {
+ public:
+  virtual ~SimWorld() = default;
+  virtual Physics& physics() = 0;
+  virtual const ObjectModel& object() const = 0;
+  virtual std::shared_ptr<const Texture> objectTexture() const = 0;
+  virtual const std::vector<Decor>& decor() const = 0;
+};
+
+/// The SimWorld behind a world instance, or a ConfigError naming `key`.
+SimWorld& simWorldOf(class World& world, const std::string& key, const std::string& id);
+
+}  // namespace aom::sim

@@ -1,0 +1,134 @@
+// mujoco_world: the simulated table, object and gripper.
+#include <aom/world.hpp>
+
+#include "decor.hpp"
+#include "sim_world.hpp"
+
+namespace aom::sim {
+
+namespace {
+
+class ObjectTruth final : public GroundTruth {
+ public:
+  ObjectTruth(const Physics& physics, const ObjectModel& object) : physics_(physics), object_(object) {}
+  Pose3 objectPose() const override { return physics_.objectPose(); }
+  TriangleMesh objectMesh() const override {
+    TriangleMesh mesh;
+    mesh.vertices = object_.mesh.positions;
+    mesh.faces = object_.mesh.faces;
+    return mesh;
+  }
+  std::string objectName() const override { return object_.name; }
+
+ private:
+  const Physics& physics_;
+  const ObjectModel& object_;
+};
+
+ObjectModel loadObject(const std::string& spec) {
+  const std::string prefix = "mesh:";
+  if (spec.rfind(prefix, 0) == 0) return loadMeshObject(spec.substr(prefix.size()));
+  return generateObject(spec);
+}
+
+Eigen::Vector3d vector3(const std::vector<double>& v) { return {v[0], v[1], v[2]}; }
+
+class MujocoWorld final : public World, public SimWorld {
+ public:
+  static constexpr const char* kSummary = "MuJoCo table, object and floating parallel-jaw gripper (contacts only)";
+
+  static ParamSchema parameters() {
+    ParamSchema s;
+    s.text("object", "milk_box_blue",
+           "a generated object (milk_box_blue, soup_can, spray_bottle, cereal_box) or mesh:PATH to an OBJ/PLY "
+           "(relative paths from the working folder)");
+    s.real("mass", 0.0, "kg", "object mass; 0 = the object's default").range(0.0, 20.0);
+    s.real("object_friction", 0.5, "", "sliding friction of the object").range(0.01, 3.0);
+    s.reals("object_start", {0.0, 0.0, 0.0}, "m, m, deg", "object position x, y on the table and yaw").elements(3);
+    s.reals("table_size", {1.2, 0.8}, "m", "table top x, y").range(0.2, 5.0).elements(2);
+    s.real("table_height", 0.75, "m", "table top above the floor").range(0.2, 2.0);
+    s.real("table_friction", 0.4, "", "sliding friction of the table top").range(0.01, 3.0);
+    s.integer("paper_sheets", 5, "", "colourful paper sheets on the table, landmarks for the camera").range(0, 20);
+    s.real("gripper_max_opening", 0.15, "m", "widest finger opening (the Barrett hand spans 0.15 m)").range(0.02, 0.4);
+    s.real("gripper_force_limit", 40.0, "N", "force limit of each finger").range(1.0, 500.0);
+    s.reals("gripper_park", {0.15, -0.55, 0.45}, "m", "where the gripper waits between actions").elements(3);
+    s.real("timestep", 0.002, "s", "physics time step").range(0.0002, 0.01);
+    s.real("friction_jitter", 0.0, "", "friction scaled by U(1-j, 1+j) per seed (robustness runs)").range(0.0, 0.9);
+    s.real("settle_seconds", 2.0, "s", "longest settling time before the first frame").range(0.0, 30.0);
+    return s;
+  }
+
+  Physics& physics() override { return *physics_; }
+  const ObjectModel& object() const override { return object_; }
+  std::shared_ptr<const Texture> objectTexture() const override { return texture_; }
+  const std::vector<Decor>& decor() const override { return decor_; }
+
+ protected:
+  void onConfigure(const Params& params, Context& context) override {
+    object_ = loadObject(params.text("object"));
+    texture_ = std::make_shared<Texture>(object_.texture);
+    PhysicsConfig config;
+    config.table_size = {params.reals("table_size")[0], params.reals("table_size")[1]};
+    config.table_height = params.real("table_height");
+    config.table_friction = params.real("table_friction");
+    config.object_friction = params.real("object_friction");
+    config.object_mass = params.real("mass") > 0.0 ? params.real("mass") : object_.default_mass_kg;
+    const auto& start = params.reals("object_start");
+    config.object_start = {start[0], start[1], start[2] * M_PI / 180.0};
+    config.timestep = params.real("timestep");
+    config.friction_jitter = params.real("friction_jitter");
+    config.seed = context.seed();
+    config.gripper.max_opening = params.real("gripper_max_opening");
+    config.gripper.force_limit = params.real("gripper_force_limit");
+    config.gripper_park = Pose3(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()));  // fingers down
+    config.gripper_park.translation() = vector3(params.reals("gripper_park"));
+    checkFitsOnTable(config);
+
+    physics_ = std::make_unique<Physics>(config, object_);
+    truth_ = std::make_unique<ObjectTruth>(*physics_, object_);
+    std::mt19937_64 rng(context.seed());
+    DecorConfig decor;
+    decor.table_size = config.table_size;
+    decor.table_height = config.table_height;
+    decor.sheets = int(params.integer("paper_sheets"));
+    decor.keep_clear_centre = {start[0], start[1]};
+    decor.keep_clear_radius = 0.5 * object_.bounds().sizes().head<2>().norm();
+    decor_ = makeDecor(decor, rng);
+    physics_->settle(params.real("settle_seconds"));
+    log().info("object '" + object_.name + "' (" + object_.source + ") settled after " +
+               std::to_string(physics_->time()) + " s of simulated time");
+  }
+
+  void doAdvance(double seconds) override { physics_->advance(seconds); }
+  double doTime() const override { return physics_->time(); }
+  const GroundTruth* doGroundTruth() const override { return truth_.get(); }
+
+ private:
+  void checkFitsOnTable(const PhysicsConfig& config) const {
+    const Eigen::Vector3f size = object_.bounds().sizes();
+    const double footprint = std::hypot(size.x(), size.y()) / 2;
+    const Eigen::Vector2d xy = config.object_start.head<2>();
+    if ((xy.cwiseAbs().array() + footprint > config.table_size.array() / 2).any())
+      throw ConfigError("object", "'" + object_.name + "' (" + std::to_string(size.x()) + " x " + std::to_string(size.y()) +
+                                      " m) at (" + std::to_string(xy.x()) + ", " + std::to_string(xy.y()) +
+                                      ") does not fit on the table; enlarge table_size or move object_start");
+  }
+
+  ObjectModel object_;
+  std::shared_ptr<Texture> texture_;
+  std::unique_ptr<Physics> physics_;
+  std::unique_ptr<ObjectTruth> truth_;
+  std::vector<Decor> decor_;
+};
+
+}  // namespace
+
+SimWorld& simWorldOf(World& world, const std::string& key, const std::string& id) {
+  // Same library: RTTI is shared, so the cross-cast finds mujoco_world's scene.
+  if (auto* sim = dynamic_cast<SimWorld*>(&world)) return *sim;
+  throw ConfigError(key, "'" + id + "' is not a mujoco_world; the simulated devices need one");
+}
+
+AOM_PLUGIN(world, MujocoWorld, "mujoco_world")
+
+}  // namespace aom::sim

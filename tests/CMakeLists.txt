@@ -75,8 +75,11 @@ endif()
 
 # The simulated world's own correctness (objects, kinematics, sensor model, physics).
 if(TARGET aom_sim_core)
-  aom_test(aom_sim_tests SOURCES
+  aom_test(aom_sim_tests DEPENDS aom_sim SOURCES
     sim/objects_test.cpp
-    sim/wam_kinematics_test.cpp)
+    sim/wam_kinematics_test.cpp
+    sim/kinect_model_test.cpp
+    sim/sim_host.cpp
+    sim/world_test.cpp)
   target_link_libraries(aom_sim_tests PRIVATE aom_sim_core)
 endif()

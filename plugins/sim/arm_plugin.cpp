@@ -1,6 +1,7 @@
 // sim_arm: pushes and support changes carried out by the world's floating
 // gripper through physics; reachability and path cost from a Barrett WAM model.
 #include <random>
+#include <sstream>
 
 #include <aom/arm.hpp>
 #include <aom/world.hpp>
@@ -42,6 +43,7 @@ struct GraspPlan {
   std::vector<Waypoint> reach;  ///< to the grasp
   Pose3 grasp, lifted, rotated, placed, retreat;
   double open_width = 0.0;
+  double clear_height = 0.0;  ///< free-space moves above this, clear of the object in any pose
   Eigen::Vector3d support_normal_W;  ///< the side that must face down, before the change
   std::string problem;               ///< why no plan exists
 };
@@ -114,38 +116,91 @@ class SimArm final : public Arm, private MotionCostModel {
   }
 
   ActionResult doChangeSupport(const SupportChangeAction& action) override {
-    const GraspPlan plan = graspPlan(action);
-    if (!plan.problem.empty()) return failure(plan.problem);
-    if (const MotionEstimate reach = estimatePath(allWaypoints(plan)); !reach.reachable) return failure(reach.reason);
+    const std::vector<GraspPlan> steps = supportChangeSteps(action);
+    if (!steps.front().problem.empty()) return failure(steps.front().problem);
+    for (const GraspPlan& step : steps)
+      if (const MotionEstimate reach = estimatePath(allWaypoints(step)); !reach.reachable) return failure(reach.reason);
     Physics& physics = world_->physics();
-    const Pose3 T_W_O_before = physics.objectPose();
     // The side to put down, in the object's own frame (checked against the truth afterwards).
-    const Eigen::Vector3d support_O = T_W_O_before.linear().transpose() * plan.support_normal_W;
-
-    physics.setOpening(plan.open_width, 0.4);
-    for (const Waypoint& w : plan.reach)
-      if (physics.moveGripper(w.T_W_G, speed_ * w.speed_scale, angular_speed_).unstable) return failure("physics unstable");
-    physics.setOpening(0.0, 0.8);
-    if (physics.fingerOpening() < 0.005) return failure("grasp slipped: nothing between the fingers after closing");
-    physics.moveGripper(plan.lifted, push_speed_, angular_speed_);
-    if (physics.objectPose().translation().z() < T_W_O_before.translation().z() + 0.02)
-      return failure("grasp slipped: the object stayed on the table when lifted");
-    physics.moveGripper(plan.rotated, speed_, angular_speed_ * 0.5);
-    physics.moveGripper(plan.placed, push_speed_, angular_speed_);
-    physics.setOpening(plan.open_width, 0.6);
-    physics.moveGripper(plan.retreat, push_speed_, angular_speed_);
-    park();
-    physics.settle(2.0);
+    const Eigen::Vector3d support_O =
+        physics.objectPose().linear().transpose() * (action.obb.T_W_B.linear() * sideNormal(action.task.support));
+    Pose3 intended = Pose3::Identity();
+    for (const GraspPlan& step : steps) {
+      if (std::string problem = executeStep(step); !problem.empty()) return failure(problem);
+      intended = step.placed * step.grasp.inverse() * intended;
+    }
     if (std::string problem = onTableProblem(); !problem.empty()) return failure(problem);
     const Eigen::Vector3d down_now = physics.objectPose().linear() * support_O;
     if (down_now.dot(-Eigen::Vector3d::UnitZ()) < std::cos(25.0 * M_PI / 180.0))
       return failure("object fell or tipped: the requested side does not face the table");
-    ActionResult result{true, "support changed: " + action.task.name(), physics.time(), Pose3::Identity()};
-    result.intended_motion_W = plan.placed * plan.grasp.inverse();
+    ActionResult result{true, "support changed: " + action.task.name() + (steps.size() > 1 ? " in two steps" : ""),
+                        physics.time(), intended};
     return result;
   }
 
  private:
+  // --- support changes -----------------------------------------------------
+
+  /// One grasp-turn-place, or two when one would leave the palm under the
+  /// object (a flip such as +Z+Z): first onto an intermediate side, then,
+  /// grasped again from the new top, onto the requested one.
+  std::vector<GraspPlan> supportChangeSteps(const SupportChangeAction& action) const {
+    GraspPlan single = graspPlan(action);
+    if (single.problem.rfind("needs two steps", 0) != 0) return {single};
+    for (int mid = 0; mid < 6; ++mid) {
+      const auto middle = static_cast<ObbSide>(mid);
+      const GraspPlan first = graspPlan({{action.task.approach, middle}, action.obb});
+      if (!first.problem.empty()) continue;
+      SupportChangeAction next{{ObbSide::PosZ, action.task.support}, action.obb};
+      next.obb.T_W_B = first.placed * first.grasp.inverse() * action.obb.T_W_B;
+      next.task.approach = sideFacingUp(next.obb);
+      GraspPlan second = graspPlan(next);
+      if (!second.problem.empty()) continue;
+      second.support_normal_W = single.support_normal_W;  // the requested side, before the change
+      return {first, second};
+    }
+    single.problem = "unreachable: no one- or two-step grasp puts " + std::string(toString(action.task.support)) +
+                     " down from " + toString(action.task.approach);
+    return {single};
+  }
+
+  static ObbSide sideFacingUp(const Obb& obb) {
+    ObbSide best = ObbSide::PosZ;
+    double best_z = -2.0;
+    for (int i = 0; i < 6; ++i) {
+      const double z = (obb.T_W_B.linear() * sideNormal(static_cast<ObbSide>(i))).z();
+      if (z > best_z) best_z = z, best = static_cast<ObbSide>(i);
+    }
+    return best;
+  }
+
+  /// Carries out one grasp-turn-place; "" on success, else the named failure.
+  std::string executeStep(const GraspPlan& plan) {
+    Physics& physics = world_->physics();
+    const double start_z = physics.objectPose().translation().z();
+    physics.setOpening(plan.open_width, 0.4);
+    for (const Waypoint& w : plan.reach) {
+      if (physics.moveGripper(w.T_W_G, speed_ * w.speed_scale, angular_speed_).unstable) return "physics unstable";
+      trace(w.name);
+    }
+    physics.setOpening(0.0, 0.8);
+    trace("closed");
+    if (physics.fingerOpening() < 0.005) return "grasp slipped: nothing between the fingers after closing";
+    physics.moveGripper(plan.lifted, push_speed_, angular_speed_);
+    trace("lifted");
+    if (physics.objectPose().translation().z() < start_z + 0.02) return "grasp slipped: the object stayed on the table when lifted";
+    physics.moveGripper(plan.rotated, speed_, angular_speed_ * 0.5);
+    trace("turned");
+    physics.moveGripper(plan.placed, push_speed_, angular_speed_);
+    trace("placed");
+    physics.setOpening(plan.open_width, 0.6);
+    trace("released");
+    physics.moveGripper(plan.retreat, push_speed_, angular_speed_);
+    park(plan.clear_height);
+    physics.settle(2.0);
+    return onTableProblem();
+  }
+
   // --- plans -------------------------------------------------------------
 
   std::vector<Waypoint> pushPlan(const PushAction& a) const {
@@ -199,7 +254,8 @@ class SimArm final : public Arm, private MotionCostModel {
     const Eigen::Matrix3d R_grasp = gripperRotation(-n1, closing);
     plan.grasp = pose(R_grasp, g);
     const Eigen::Vector3d pre = g + n1 * (0.06 + clearance_);
-    plan.reach = {{"above the grasp", pose(R_grasp, Eigen::Vector3d(pre.x(), pre.y(), std::max(pre.z(), safe_height_)))},
+    plan.clear_height = std::max(safe_height_, obb.T_W_B.translation().z() + obb.extents.norm() + 0.05);
+    plan.reach = {{"above the grasp", pose(R_grasp, Eigen::Vector3d(pre.x(), pre.y(), std::max(pre.z(), plan.clear_height)))},
                   {"before the grasp", pose(R_grasp, pre)},
                   {"grasp", plan.grasp, push_speed_ / speed_}};
 
@@ -211,6 +267,10 @@ class SimArm final : public Arm, private MotionCostModel {
     const double angle = std::atan2(axis.dot(from.cross(to)), from.dot(to));
     const Eigen::Matrix3d R_rot = Eigen::AngleAxisd(angle, axis).toRotationMatrix();
     plan.rotated = pose(R_rot * R_grasp, plan.lifted.translation());
+    if (plan.rotated.linear().col(2).z() > 0.3) {
+      plan.problem = "needs two steps: in one the palm would end under the object";
+      return plan;
+    }
     // After the turn the support face lies this far below the tool point.
     const double below = obb.extents[support_axis] / 2 - g_B.dot(n2_B);
     plan.placed = pose(R_rot * R_grasp, Eigen::Vector3d(g.x(), g.y(), below + 0.004));
@@ -257,6 +317,16 @@ class SimArm final : public Arm, private MotionCostModel {
 
   // --- outcome -----------------------------------------------------------
 
+  /// Where object and gripper are after a phase (debug log).
+  void trace(const char* phase) const {
+    const Physics& physics = world_->physics();
+    std::ostringstream line;
+    line.precision(3);
+    line << phase << ": object at " << physics.objectPose().translation().transpose() << ", gripper at "
+         << physics.gripperPose().translation().transpose() << ", opening " << physics.fingerOpening();
+    log().debug(line.str());
+  }
+
   std::string onTableProblem() const {
     const Pose3 T = world_->physics().objectPose();
     const Eigen::Vector2d half = world_->physics().config().table_size / 2;
@@ -272,17 +342,19 @@ class SimArm final : public Arm, private MotionCostModel {
   }
 
   ActionResult failure(const std::string& reason) {
-    park();
+    park(0.6);
     world_->physics().settle(1.0);
     log().warn(reason);
     return {false, reason, 0.0, Pose3::Identity()};
   }
 
-  void park() {
+  /// Straight up to `height` (default: the safe height), then to the park pose.
+  void park(double height = 0.0) {
     Physics& physics = world_->physics();
     const Pose3 now = physics.gripperPose();
-    physics.moveGripper(pose(now.linear(), Eigen::Vector3d(now.translation().x(), now.translation().y(), safe_height_)),
-                        speed_, angular_speed_);
+    const double z = std::max({height, safe_height_, now.translation().z()});
+    physics.moveGripper(pose(now.linear(), Eigen::Vector3d(now.translation().x(), now.translation().y(), z)), speed_,
+                        angular_speed_);
     physics.moveGripper(physics.config().gripper_park, speed_, angular_speed_);
   }
 

@@ -202,7 +202,8 @@ Physics::Physics(const PhysicsConfig& config, const ObjectModel& object) : impl_
   const std::string object_geoms = objectGeoms(object, config.object_mass, object_friction, assets);
   xml << std::setprecision(9) << "<mujoco model=\"aom_world\">\n"
       << "  <compiler angle=\"radian\"/>\n"
-      << "  <option timestep=\"" << config.timestep << "\" cone=\"elliptic\" impratio=\"10\"/>\n"
+      << "  <option timestep=\"" << config.timestep << "\" cone=\"elliptic\" impratio=\"10\" noslip_iterations=\"3\">\n"
+      << "    <flag multiccd=\"enable\"/>\n  </option>\n"
       << "  <asset>\n" << assets.str() << "  </asset>\n"
       << "  <worldbody>\n"
       << "    <geom name=\"table\" type=\"box\" size=\"" << config.table_size.x() / 2 << ' ' << config.table_size.y() / 2
@@ -231,10 +232,12 @@ Physics::~Physics() = default;
 void Physics::settle(double max_seconds) {
   MotionReport report;
   const int max_steps = int(max_seconds / config_.timestep);
+  // At rest: slower than 0.5 mm/s for 0.5 s of simulated time.
+  const int calm_steps = int(0.5 / config_.timestep);
   int calm = 0;
-  for (int i = 0; i < max_steps && calm < 50; ++i) {
+  for (int i = 0; i < max_steps && calm < calm_steps; ++i) {
     impl_->step(report);
-    calm = objectSpeed() < 2e-3 ? calm + 1 : 0;
+    calm = objectSpeed() < 5e-4 ? calm + 1 : 0;
   }
 }
 

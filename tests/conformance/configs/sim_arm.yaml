@@ -1,0 +1,2 @@
+arm: {plugin: sim_arm, world: world}
+world: {plugin: mujoco_world}

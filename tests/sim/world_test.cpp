@@ -1,0 +1,278 @@
+// The simulated world's own correctness: exact and noisy depth, texture,
+// pushes and support changes checked against ground truth, determinism.
+// Ground truth chooses actions here only; the pipeline never sees it.
+#include <cstdlib>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "kinect_model.hpp"
+#include "sim_host.hpp"
+
+namespace fs = std::filesystem;
+using namespace aom;
+using aom::test::SimHost;
+
+namespace {
+
+const std::string kWorld = "world: {plugin: mujoco_world, paper_sheets: 0}\n";
+const std::string kArm = "arm: {plugin: sim_arm}\n";
+// The floating gripper without the WAM's reach limits: the physics of a manoeuvre alone.
+const std::string kFreeArm = "arm: {plugin: sim_arm, check_reach: false}\n";
+
+/// The camera pixels that see the milk box face x = -0.064 (object frame), with their exact depth.
+struct FacePixel {
+  std::size_t index;
+  double depth;
+};
+std::vector<FacePixel> boxFacePixels(const RgbdFrame& frame, const Pose3& T_W_O) {
+  std::vector<FacePixel> pixels;
+  const Pose3 T_O_C = T_W_O.inverse() * frame.T_W_C;
+  const Eigen::Vector3d origin = T_O_C.translation();
+  const Intrinsics& K = frame.intrinsics;
+  for (int v = 0; v < K.height; ++v)
+    for (int u = 0; u < K.width; ++u) {
+      const Eigen::Vector3d ray_C = K.backProject(u, v, 1.0);  // z = 1: t along it is the depth
+      const Eigen::Vector3d ray_O = T_O_C.linear() * ray_C;
+      if (std::abs(ray_O.x()) < 1e-9) continue;
+      const double t = (-0.064 - origin.x()) / ray_O.x();
+      const Eigen::Vector3d p = origin + t * ray_O;
+      if (t > 0 && std::abs(p.y()) < 0.1285 - 0.005 && std::abs(p.z()) < 0.0595 - 0.005)
+        pixels.push_back({std::size_t(v) * K.width + u, t});
+    }
+  return pixels;
+}
+
+TEST(SimKinect, ExactDepthOnABoxFaceEqualsTheAnalyticPlane) {
+  SimHost sim(kWorld + "camera: {plugin: sim_kinect_v1, noise: none}\n");
+  const RgbdFrame frame = sim.camera().capture();
+  const auto pixels = boxFacePixels(frame, sim.truth().objectPose());
+  ASSERT_GT(pixels.size(), 5000u);
+  double worst = 0.0;
+  for (const auto& p : pixels) worst = std::max(worst, std::abs(frame.depth[p.index] - p.depth));
+  EXPECT_LT(worst, 1e-4) << "worst depth error on the face, m";
+}
+
+/// Depth error statistics of a camera looking straight down at the bare table.
+struct PlaneStats {
+  double sigma = 0.0;
+  double expected_sigma = 0.0;
+  std::size_t off_step = 0, valid = 0;
+};
+PlaneStats fronto_parallel(double distance) {
+  SimHost sim("world: {plugin: mujoco_world, paper_sheets: 0, object_start: [0.45, 0.25, 0]}\n"
+              "camera: {plugin: sim_kinect_v1, look_at: [-0.2, -0.15, 0], elevation_deg: 89.99, distance: " +
+              std::to_string(distance) + "}\n");
+  const RgbdFrame frame = sim.camera().capture();
+  sim::KinectNoise model;
+  const double fb = model.disparity_focal_px * model.baseline_m;
+  PlaneStats stats;
+  double sum = 0, sum2 = 0;
+  const Intrinsics& K = frame.intrinsics;
+  for (int v = K.height / 2 - 60; v < K.height / 2 + 60; ++v)
+    for (int u = K.width / 2 - 80; u < K.width / 2 + 80; ++u) {
+      const float z = frame.depthAt(u, v);
+      if (!std::isfinite(z)) continue;
+      const double error = z - distance * std::sin(89.99 * M_PI / 180);
+      sum += error, sum2 += error * error, ++stats.valid;
+      const double steps = fb / z / model.disparity_step_px;
+      if (std::abs(steps - std::round(steps)) > 1e-3) ++stats.off_step;
+    }
+  const double mean = sum / double(stats.valid);
+  stats.sigma = std::sqrt(sum2 / double(stats.valid) - mean * mean);
+  const double step = sim::quantisationStep(distance, model);
+  stats.expected_sigma = std::sqrt(std::pow(sim::axialSigma(distance, 0.0), 2) + step * step / 12.0);
+  return stats;
+}
+
+TEST(SimKinect, NoiseOnAFrontoParallelPlaneMatchesTheModelAndIsQuantised) {
+  for (const double distance : {0.8, 1.5}) {
+    const PlaneStats stats = fronto_parallel(distance);
+    ASSERT_GT(stats.valid, 15000u) << distance;
+    EXPECT_NEAR(stats.sigma, stats.expected_sigma, 0.15 * stats.expected_sigma) << "at " << distance << " m";
+    EXPECT_EQ(stats.off_step, 0u) << "depths off the disparity steps at " << distance << " m";
+    std::cout << "depth sigma at " << distance << " m: " << stats.sigma * 1000 << " mm (model "
+              << stats.expected_sigma * 1000 << " mm)\n";
+  }
+}
+
+TEST(SimKinect, TheMilkBoxIsTexturedAndThePaperSheetsAreVisible) {
+  SimHost bare(kWorld + "camera: {plugin: sim_kinect_v1, noise: none}\n");
+  const RgbdFrame frame = bare.camera().capture();
+  const auto pixels = boxFacePixels(frame, bare.truth().objectPose());
+  double mean[3] = {0, 0, 0}, var[3] = {0, 0, 0};
+  for (const auto& p : pixels)
+    for (int c = 0; c < 3; ++c) mean[c] += frame.rgb[3 * p.index + c] / double(pixels.size());
+  for (const auto& p : pixels)
+    for (int c = 0; c < 3; ++c) var[c] += std::pow(frame.rgb[3 * p.index + c] - mean[c], 2) / double(pixels.size());
+  EXPECT_GT(mean[2], mean[0] + 20) << "the box is blue";
+  EXPECT_GT(std::sqrt(var[0] + var[1] + var[2]), 25.0) << "the box face is textured, not flat";
+
+  SimHost papered("world: {plugin: mujoco_world, paper_sheets: 6}\ncamera: {plugin: sim_kinect_v1, noise: none}\n");
+  const RgbdFrame with_sheets = papered.camera().capture();
+  std::size_t changed = 0;
+  for (std::size_t i = 0; i < frame.rgb.size(); i += 3)
+    if (std::abs(int(frame.rgb[i]) - int(with_sheets.rgb[i])) + std::abs(int(frame.rgb[i + 2]) - int(with_sheets.rgb[i + 2])) > 60)
+      ++changed;
+  EXPECT_GT(changed, frame.intrinsics.pixelCount() / 50) << "sheets cover > 2 % of the image";
+}
+
+/// A push on the long side face near one end, along the face's inward normal:
+/// it turns the box about the table normal. Chosen from ground truth.
+PushAction turningPush(const Pose3& T_W_O, int parity) {
+  const double side = parity % 2 == 0 ? 1.0 : -1.0;
+  const Eigen::Vector3d contact_O(-side * 0.064, side * 0.105, 0.0);
+  PushAction push;
+  push.contact_W = T_W_O * contact_O;
+  push.contact_W.z() = 0.06;
+  push.direction_W = T_W_O.linear() * Eigen::Vector3d(side, 0, 0);
+  push.direction_W.z() = 0;
+  push.direction_W.normalize();
+  push.distance = 0.05;
+  return push;
+}
+
+bool inImage(const RgbdFrame& frame, const Pose3& T_W_O) {
+  for (int i = 0; i < 8; ++i) {
+    const Eigen::Vector3d corner(i & 1 ? 0.064 : -0.064, i & 2 ? 0.1285 : -0.1285, i & 4 ? 0.0595 : -0.0595);
+    const Eigen::Vector3d p_C = frame.T_W_C.inverse() * (T_W_O * corner);
+    const Eigen::Vector2d uv = frame.intrinsics.project(p_C);
+    if (p_C.z() <= 0 || uv.x() < 0 || uv.y() < 0 || uv.x() >= frame.intrinsics.width || uv.y() >= frame.intrinsics.height)
+      return false;
+  }
+  return true;
+}
+
+TEST(SimArm, AnOffCentrePushTurnsTheBoxAndItStaysUpright) {
+  SimHost sim(kWorld + kArm + "camera: {plugin: sim_kinect_v1, noise: none}\n");
+  const Pose3 before = sim.truth().objectPose();
+  const ActionResult result = sim.arm().push(turningPush(before, 0));
+  ASSERT_TRUE(result.success) << result.message;
+  const Pose3 after = sim.truth().objectPose();
+  const double turned = std::remainder(aom::test::yawOf(after) - aom::test::yawOf(before), 2 * M_PI);
+  EXPECT_GT(std::abs(turned), 2.0 * M_PI / 180) << "turned " << turned * 180 / M_PI << " deg";
+  EXPECT_LT(aom::test::tiltOf(after), 3.0 * M_PI / 180);
+}
+
+TEST(SimArm, PushesTurnTheBoxThroughAFullTurnWithoutTippingOrLeavingTheImage) {
+  SimHost sim(kWorld + kArm + "camera: {plugin: sim_kinect_v1, noise: none, width: 160, height: 120, fx: 131.25, fy: 131.25, cx: 79.5, cy: 59.5}\n");
+  const RgbdFrame frame = sim.camera().capture();  // for the camera pose and intrinsics
+  double total = 0.0, previous = aom::test::yawOf(sim.truth().objectPose());
+  int pushes = 0;
+  while (std::abs(total) < 2 * M_PI && pushes < 40) {
+    const ActionResult result = sim.arm().push(turningPush(sim.truth().objectPose(), pushes));
+    ++pushes;
+    ASSERT_TRUE(result.success) << "push " << pushes << ": " << result.message;
+    const Pose3 pose = sim.truth().objectPose();
+    const double yaw = aom::test::yawOf(pose);
+    total += std::remainder(yaw - previous, 2 * M_PI);
+    previous = yaw;
+    ASSERT_LT(aom::test::tiltOf(pose), 5.0 * M_PI / 180) << "tipped at push " << pushes;
+    ASSERT_TRUE(inImage(frame, pose)) << "left the image at push " << pushes;
+  }
+  std::cout << "pushes for a full turn: " << pushes << " (turned " << total * 180 / M_PI << " deg)\n";
+  EXPECT_GE(std::abs(total), 2 * M_PI);
+  EXPECT_LE(pushes, 40);
+}
+
+Obb trueObb(const GroundTruth& truth) {
+  Obb obb;
+  obb.T_W_B = truth.objectPose();
+  obb.extents = {0.128, 0.257, 0.119};
+  return obb;
+}
+
+void expectSideDown(SimHost& sim, ObbSide approach, ObbSide support) {
+  const Pose3 before = sim.truth().objectPose();
+  const ActionResult result = sim.arm().changeSupport({{approach, support}, trueObb(sim.truth())});
+  ASSERT_TRUE(result.success) << result.message;
+  const Eigen::Vector3d down_W = sim.truth().objectPose().linear() * sideNormal(support);
+  EXPECT_LT(std::acos(std::clamp(-down_W.z(), -1.0, 1.0)), 10.0 * M_PI / 180)
+      << toString(support) << " does not face the table";
+  EXPECT_TRUE(isRigid(result.intended_motion_W));
+  (void)before;
+}
+
+TEST(SimArm, ChangeSupportPutsTheBoxOnItsFormerTop) {
+  SimHost sim(kWorld + kFreeArm);
+  expectSideDown(sim, ObbSide::PosZ, ObbSide::PosZ);
+}
+
+TEST(SimArm, ChangeSupportPutsTheBoxOnAnEnd) {
+  SimHost sim(kWorld + kFreeArm);
+  expectSideDown(sim, ObbSide::PosY, ObbSide::NegY);
+}
+
+TEST(SimArm, AnUnreachableActionFailsWithItsReasonAndLeavesTheWorldConsistent) {
+  SimHost sim(kWorld + kArm);
+  const Pose3 before = sim.truth().objectPose();
+  PushAction far;
+  far.contact_W = {0.0, 2.5, 0.05};
+  far.direction_W = Eigen::Vector3d::UnitX();
+  const ActionResult result = sim.arm().push(far);
+  EXPECT_FALSE(result.success);
+  EXPECT_EQ(result.message.rfind("unreachable: ", 0), 0u) << result.message;
+  EXPECT_LT((sim.truth().objectPose().translation() - before.translation()).norm(), 1e-4) << "nothing moved";
+
+  const ActionResult wide = sim.arm().changeSupport({{ObbSide::PosX, ObbSide::NegX}, trueObb(sim.truth())});
+  EXPECT_FALSE(wide.success);
+  EXPECT_NE(wide.message.find("wide across the fingers"), std::string::npos) << wide.message;
+}
+
+TEST(SimWorld, SameSeedGivesTheSameTrajectoryBitForBit) {
+  const std::string yaml = "seed: 3\n" + kWorld + kArm + "camera: {plugin: sim_kinect_v1, width: 64, height: 48, fx: 52.5, fy: 52.5, cx: 31.5, cy: 23.5}\n";
+  std::vector<Eigen::Matrix4d> trajectories[2];
+  std::vector<float> depths[2];
+  for (int run = 0; run < 2; ++run) {
+    SimHost sim(yaml);
+    for (int i = 0; i < 2; ++i) {
+      sim.arm().push(turningPush(sim.truth().objectPose(), i));
+      trajectories[run].push_back(sim.truth().objectPose().matrix());
+    }
+    depths[run] = sim.camera().capture().depth;
+  }
+  for (std::size_t i = 0; i < trajectories[0].size(); ++i)
+    EXPECT_EQ(std::memcmp(trajectories[0][i].data(), trajectories[1][i].data(), sizeof(Eigen::Matrix4d)), 0) << i;
+  EXPECT_EQ(std::memcmp(depths[0].data(), depths[1].data(), depths[0].size() * sizeof(float)), 0);
+}
+
+std::string sharedData() {
+  if (const char* env = std::getenv("AOM_SHARED_DATA")) return env;
+  return std::string(AOM_SOURCE_DIR) + "/../shared/data";
+}
+
+TEST(SimWorld, AYcbModelLoadsAndSettlesStanding) {
+  const std::string mesh = sharedData() + "/ycb/cracker_box/textured.obj";
+  if (!fs::exists(mesh)) GTEST_SKIP() << "../shared/data absent (" << mesh << "): set AOM_SHARED_DATA to run this test";
+  SimHost sim("world: {plugin: mujoco_world, object: 'mesh:" + mesh + "'}\n");
+  const Pose3 pose = sim.truth().objectPose();
+  EXPECT_GT(pose.translation().z(), 0.0);
+  const double settled_at = sim.world().time();
+  sim.world().advance(1.0);
+  EXPECT_LT((sim.truth().objectPose().translation() - pose.translation()).norm(), 1e-3) << "still moving after settling";
+  EXPECT_GT(settled_at, 0.0);
+}
+
+TEST(SimWorld, BadInputIsAClearError) {
+  EXPECT_THROW(SimHost("world: {plugin: mujoco_world, object: 'mesh:/no/such/file.obj'}\n"), Error);
+  try {
+    SimHost("world: {plugin: mujoco_world, table_size: [0.25, 0.25]}\n");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("does not fit on the table"), std::string::npos) << e.what();
+  }
+  try {
+    SimHost(kWorld + "camera: {plugin: sim_kinect_v1, look_at: [5, 0, 0], elevation_deg: 2}\n");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("does not see the table"), std::string::npos) << e.what();
+  }
+  try {
+    SimHost(kWorld + "arm: {plugin: sim_arm, base_position: [3, 3, 0]}\n");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("reaches no point"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace

@@ -28,7 +28,7 @@ test: build
 bench: deps
 	cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release -DAOM_BUILD_BENCHMARKS=ON $(CMAKE_ARGS)
 	cmake --build $(BUILD_DIR) -j $(JOBS)
-	@for bench in $(BUILD_DIR)/bin/aom_bench_*; do echo "== $$bench"; "$$bench" || exit 1; done
+	@for bench in $(BUILD_DIR)/bin/aom_bench_* $(BUILD_DIR)/bin/aom-bench-*; do echo "== $$bench"; "$$bench" || exit 1; done
 
 clean:
 	rm -rf $(BUILD_DIR)

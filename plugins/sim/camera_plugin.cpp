@@ -16,6 +16,15 @@ namespace {
 
 Eigen::Vector3d vector3(const std::vector<double>& v) { return {v[0], v[1], v[2]}; }
 
+/// acos on [0, 1] within 7e-5 rad (Abramowitz & Stegun 4.4.45); std::acos
+/// was a fifth of the noise pass, and the angular noise term needs no more.
+inline double fastAcos(double x) {
+  return std::sqrt(1.0 - x) * (1.5707288 + x * (-0.2121144 + x * (0.0742610 - 0.0187293 * x)));
+}
+
+/// Round half up for values above -1e6; std::lround was 5 % of a frame.
+inline int roundToInt(double x) { return int(x + 1e6 + 0.5) - 1000000; }
+
 /// Camera pose looking at `target` from `distance`, `elevation` above the
 /// table and `azimuth` around it (0 = from +x). OpenCV axes: z forward, y down.
 Pose3 lookAt(const Eigen::Vector3d& target, double distance, double elevation, double azimuth) {
@@ -81,7 +90,14 @@ class SimKinectV1 final : public Camera {
     if (light_.norm() < 1e-9) throw ConfigError("light_direction", "must not be the zero vector");
     light_.normalize();
     ambient_ = params.real("ambient");
-    rng_.seed(context.seed());
+    normal_.reseed(context.seed());
+    // The camera does not move: its pixel rays are computed once.
+    for (int v = 0; v < K_.height; ++v)
+      for (int u = 0; u < K_.width; ++u) {
+        const Eigen::Vector3d ray_C = K_.backProject(u, v, 1.0).normalized();
+        rays_W_.push_back((T_W_C_.linear() * ray_C).cast<float>());
+        ray_z_.push_back(float(ray_C.z()));
+      }
     buildScene();
     checkSeesTheTable();
   }
@@ -95,28 +111,26 @@ class SimKinectV1 final : public Camera {
     frame.T_W_C = T_W_C_;
     frame.stamp = world_->physics().time();
     frame.rgb.assign(3 * K_.pixelCount(), 0);
+    std::vector<float> exact(K_.pixelCount(), NAN), incidence(K_.pixelCount(), 1.0f);  // cos of the incidence
+    renderExact(frame.rgb, exact, incidence);
+    if (!noise_.enabled) {
+      frame.depth = std::move(exact);
+      return frame;
+    }
     frame.depth.assign(K_.pixelCount(), NAN);
-    std::vector<float> exact(K_.pixelCount(), NAN);
-    std::normal_distribution<double> lateral(0.0, noise_.lateral_sigma_px);
+    // Lateral noise: each pixel reads the exact depth at a jittered position
+    // (nearest pixel), which displaces depth edges as the sensor does.
     for (int v = 0; v < K_.height; ++v)
       for (int u = 0; u < K_.width; ++u) {
-        const std::size_t i = std::size_t(v) * K_.width + u;
-        // Colour from the pixel centre; depth from a laterally jittered ray.
-        const Renderer::Hit hit = castPixel(u, v);
-        shade(hit, frame.rgb.data() + 3 * i);
-        const double du = noise_.enabled ? lateral(rng_) : 0.0, dv = noise_.enabled ? lateral(rng_) : 0.0;
-        const Eigen::Vector3d ray_C = K_.backProject(u + du, v + dv, 1.0).normalized();
-        const Renderer::Hit depth_hit = noise_.enabled ? renderer_.cast(T_W_C_.translation(), T_W_C_.linear() * ray_C) : hit;
-        if (!depth_hit.valid()) continue;
-        const double z = depth_hit.t * ray_C.z();
-        exact[i] = float(z);
-        const double theta = std::acos(std::clamp(-depth_hit.normal_W.dot(T_W_C_.linear() * ray_C), -1.0, 1.0));
-        frame.depth[i] = measureDepth(z, theta, noise_, rng_);
+        const int su = std::clamp(roundToInt(u + noise_.lateral_sigma_px * normal_()), 0, K_.width - 1);
+        const int sv = std::clamp(roundToInt(v + noise_.lateral_sigma_px * normal_()), 0, K_.height - 1);
+        const std::size_t source = std::size_t(sv) * K_.width + su;
+        if (std::isnan(exact[source])) continue;
+        const double theta = fastAcos(incidence[source]);
+        frame.depth[std::size_t(v) * K_.width + u] = measureDepth(exact[source], theta, noise_, normal_());
       }
-    if (noise_.enabled) {
-      dropEdges(exact, frame.depth);
-      perturbColour(frame.rgb);
-    }
+    dropEdges(exact, frame.depth);
+    perturbColour(frame.rgb);
     return frame;
   }
 
@@ -155,6 +169,32 @@ class SimKinectV1 final : public Camera {
     renderer_.commit();
   }
 
+  /// Colour, exact depth and incidence angle of every pixel, ray cast in 4 x 4 tiles.
+  void renderExact(std::vector<std::uint8_t>& rgb, std::vector<float>& depth, std::vector<float>& incidence) const {
+    const Eigen::Vector3d origin = T_W_C_.translation();
+    Eigen::Vector3f directions[Renderer::kPacket];
+    std::size_t index[Renderer::kPacket];
+    Renderer::Hit hits[Renderer::kPacket];
+    for (int v0 = 0; v0 < K_.height; v0 += 4)
+      for (int u0 = 0; u0 < K_.width; u0 += 4) {
+        int count = 0;
+        for (int v = v0; v < std::min(v0 + 4, K_.height); ++v)
+          for (int u = u0; u < std::min(u0 + 4, K_.width); ++u) {
+            index[count] = std::size_t(v) * K_.width + u;
+            directions[count] = rays_W_[index[count]];
+            ++count;
+          }
+        renderer_.castPacket(origin, directions, count, hits);
+        for (int i = 0; i < count; ++i) {
+          if (!hits[i].valid()) continue;
+          depth[index[i]] = float(hits[i].t) * ray_z_[index[i]];
+          // The cosine of the incidence angle; the noise pass takes the acos where it needs it.
+          incidence[index[i]] = std::clamp(-hits[i].normal_W.cast<float>().dot(directions[i]), 0.0f, 1.0f);
+          shade(hits[i], rgb.data() + 3 * index[i]);
+        }
+      }
+  }
+
   Renderer::Hit castPixel(double u, double v) const {
     return renderer_.cast(T_W_C_.translation(), T_W_C_.linear() * K_.backProject(u, v, 1.0).normalized());
   }
@@ -178,7 +218,6 @@ class SimKinectV1 final : public Camera {
   // A return is lost with some probability where the true depth jumps
   // between 4-neighbours (the projector pattern breaks up at edges).
   void dropEdges(const std::vector<float>& exact, std::vector<float>& depth) {
-    std::bernoulli_distribution drop(noise_.edge_dropout_probability);
     const auto jump = [&](std::size_t a, std::size_t b) {
       return std::isnan(exact[a]) != std::isnan(exact[b]) || std::abs(exact[a] - exact[b]) > noise_.edge_jump_m;
     };
@@ -187,20 +226,19 @@ class SimKinectV1 final : public Camera {
         const std::size_t i = std::size_t(v) * K_.width + u;
         if (std::isnan(depth[i])) continue;
         const bool edge = jump(i, i - 1) || jump(i, i + 1) || jump(i, i - K_.width) || jump(i, i + K_.width);
-        if (edge && drop(rng_)) depth[i] = NAN;
+        if (edge && normal_.uniform() < noise_.edge_dropout_probability) depth[i] = NAN;
       }
   }
 
   void perturbColour(std::vector<std::uint8_t>& rgb) {
     std::vector<std::uint8_t> shifted(rgb.size(), 0);
-    std::normal_distribution<double> noise(0.0, noise_.rgb_sigma);
     for (int v = 0; v < K_.height; ++v)
       for (int u = 0; u < K_.width; ++u) {
         const int su = std::clamp(u + noise_.rgb_offset_u_px, 0, K_.width - 1);
         const int sv = std::clamp(v + noise_.rgb_offset_v_px, 0, K_.height - 1);
         for (int c = 0; c < 3; ++c) {
-          const double value = rgb[3 * (std::size_t(sv) * K_.width + su) + c] + noise(rng_);
-          shifted[3 * (std::size_t(v) * K_.width + u) + c] = std::uint8_t(std::clamp(std::lround(value), 0L, 255L));
+          const double value = rgb[3 * (std::size_t(sv) * K_.width + su) + c] + noise_.rgb_sigma * normal_();
+          shifted[3 * (std::size_t(v) * K_.width + u) + c] = std::uint8_t(std::clamp(roundToInt(value), 0, 255));
         }
       }
     rgb.swap(shifted);
@@ -212,7 +250,9 @@ class SimKinectV1 final : public Camera {
   KinectNoise noise_;
   Eigen::Vector3d light_ = Eigen::Vector3d::UnitZ();
   double ambient_ = 0.35;
-  std::mt19937_64 rng_;
+  FastNormal normal_;
+  std::vector<Eigen::Vector3f> rays_W_;  ///< unit ray of every pixel, table frame
+  std::vector<float> ray_z_;             ///< its z in the camera frame: depth = t * z
   Renderer renderer_;
   int object_handle_ = -1;
   std::vector<int> gripper_handles_;

@@ -4,7 +4,9 @@
 // dropouts at depth discontinuities, RGB noise and RGB-to-depth misalignment.
 // Every term is a parameter; `enabled = false` gives exact depth.
 #include <cmath>
+#include <cstdint>
 #include <random>
+#include <vector>
 
 namespace aom::sim {
 
@@ -44,13 +46,41 @@ inline double quantisationStep(double z, const KinectNoise& model) {
   return z * z * model.disparity_step_px / (model.disparity_focal_px * model.baseline_m);
 }
 
-/// One measured depth from the true depth and incidence, or NaN for no return.
-template <class Rng>
-float measureDepth(double z, double theta, const KinectNoise& model, Rng& rng) {
+/// One measured depth from the true depth and incidence, or NaN for no
+/// return; `standard_normal` is a draw of N(0, 1).
+inline float measureDepth(double z, double theta, const KinectNoise& model, double standard_normal) {
   if (!model.enabled) return float(z);
   if (z < model.min_range_m || z > model.max_range_m || theta > model.max_incidence_rad) return NAN;
-  std::normal_distribution<double> noise(0.0, axialSigma(z, theta));
-  return float(quantiseDepth(z + noise(rng), model));
+  return float(quantiseDepth(z + axialSigma(z, theta) * standard_normal, model));
 }
+
+/// N(0, 1) draws from a table filled once from the seed, indexed by a
+/// splitmix64 stream: ~2 ns a draw against ~20 ns for std::normal_distribution,
+/// which matters at 2 million draws a frame. Deterministic for a seed.
+class FastNormal {
+ public:
+  explicit FastNormal(std::uint64_t seed = 0) { reseed(seed); }
+  void reseed(std::uint64_t seed) {
+    state_ = seed;
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<float> normal(0.0f, 1.0f);
+    table_.resize(std::size_t(1) << kBits);
+    for (auto& value : table_) value = normal(rng);
+  }
+  float operator()() { return table_[next() >> (64 - kBits)]; }
+  /// Uniform in [0, 1).
+  double uniform() { return double(next() >> 11) * 0x1.0p-53; }
+
+ private:
+  static constexpr int kBits = 16;  // 256 KB: stays in cache (a 4 MB table cost 40 ms a frame in misses)
+  std::uint64_t next() {
+    std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ull);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    return z ^ (z >> 31);
+  }
+  std::uint64_t state_ = 0;
+  std::vector<float> table_;
+};
 
 }  // namespace aom::sim

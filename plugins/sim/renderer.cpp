@@ -86,6 +86,70 @@ void Renderer::setPose(int handle, const Pose3& T_W_M) {
 
 void Renderer::commit() { rtcCommitScene(impl_->top); }
 
+namespace {
+
+/// Fills a hit from Embree's answer: normal in the table frame facing the
+/// viewer, albedo from texture, vertex colours or the flat colour.
+Renderer::Hit makeHit(const Item& item, int handle, float t, const Eigen::Vector3d& ng, unsigned prim, float u, float v,
+                      const Eigen::Vector3d& direction) {
+  Renderer::Hit hit;
+  hit.handle = handle;
+  hit.t = t;
+  Eigen::Vector3d normal = item.R_W_M * ng.normalized();  // Embree reports Ng in the instance's own frame
+  if (normal.dot(direction) > 0.0) normal = -normal;      // two-sided: face the viewer
+  hit.normal_W = normal;
+  const auto& face = item.mesh.faces[prim];
+  const double b1 = u, b2 = v, b0 = 1.0 - b1 - b2;
+  if (item.texture && !item.texture->empty() && !item.mesh.uvs.empty()) {
+    const Eigen::Vector2f uv = float(b0) * item.mesh.uvs[face[0]] + float(b1) * item.mesh.uvs[face[1]] +
+                               float(b2) * item.mesh.uvs[face[2]];
+    hit.albedo = item.texture->sample(uv.x(), uv.y());
+  } else if (!item.mesh.colors.empty()) {
+    hit.albedo = mix(item.mesh.colors[face[0]], item.mesh.colors[face[1]], item.mesh.colors[face[2]], b0, b1, b2);
+  } else {
+    hit.albedo = item.color;
+  }
+  return hit;
+}
+
+}  // namespace
+
+void Renderer::castPacket(const Eigen::Vector3d& origin, const Eigen::Vector3f* directions, int count, Hit* hits) const {
+  alignas(64) RTCRayHit16 packet;
+  alignas(64) int valid[kPacket];
+  for (int i = 0; i < kPacket; ++i) {
+    valid[i] = i < count ? -1 : 0;
+    const Eigen::Vector3f d = i < count ? directions[i] : Eigen::Vector3f::UnitZ();
+    packet.ray.org_x[i] = float(origin.x());
+    packet.ray.org_y[i] = float(origin.y());
+    packet.ray.org_z[i] = float(origin.z());
+    packet.ray.dir_x[i] = d.x();
+    packet.ray.dir_y[i] = d.y();
+    packet.ray.dir_z[i] = d.z();
+    packet.ray.tnear[i] = 0.0f;
+    packet.ray.tfar[i] = std::numeric_limits<float>::infinity();
+    packet.ray.mask[i] = 0xFFFFFFFFu;
+    packet.ray.time[i] = 0.0f;
+    packet.ray.flags[i] = 0;
+    packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+    packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+  }
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  rtcIntersect16(valid, impl_->top, &context, &packet);
+  for (int i = 0; i < count; ++i) {
+    const unsigned instance = packet.hit.instID[0][i];
+    if (instance == RTC_INVALID_GEOMETRY_ID) {
+      hits[i] = Hit{};
+      continue;
+    }
+    hits[i] = makeHit(impl_->items[instance], int(instance), packet.ray.tfar[i],
+                      Eigen::Vector3d(packet.hit.Ng_x[i], packet.hit.Ng_y[i], packet.hit.Ng_z[i]), packet.hit.primID[i],
+                      packet.hit.u[i], packet.hit.v[i], directions[i].cast<double>());
+  }
+}
+
 Renderer::Hit Renderer::cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) const {
   RTCRayHit ray{};
   ray.ray.org_x = float(origin.x());
@@ -103,28 +167,9 @@ Renderer::Hit Renderer::cast(const Eigen::Vector3d& origin, const Eigen::Vector3
   rtcInitIntersectContext(&context);
   rtcIntersect1(impl_->top, &context, &ray);
 
-  Hit hit;
-  if (ray.hit.instID[0] == RTC_INVALID_GEOMETRY_ID) return hit;
-  const Item& item = impl_->items[ray.hit.instID[0]];
-  hit.handle = int(ray.hit.instID[0]);
-  hit.t = ray.ray.tfar;
-  // Embree reports the geometric normal in the instance's own frame.
-  Eigen::Vector3d normal = item.R_W_M * Eigen::Vector3d(ray.hit.Ng_x, ray.hit.Ng_y, ray.hit.Ng_z).normalized();
-  if (normal.dot(direction) > 0.0) normal = -normal;  // two-sided: face the viewer
-  hit.normal_W = normal;
-
-  const auto& face = item.mesh.faces[ray.hit.primID];
-  const double b1 = ray.hit.u, b2 = ray.hit.v, b0 = 1.0 - b1 - b2;
-  if (item.texture && !item.texture->empty() && !item.mesh.uvs.empty()) {
-    const Eigen::Vector2f uv = float(b0) * item.mesh.uvs[face[0]] + float(b1) * item.mesh.uvs[face[1]] +
-                               float(b2) * item.mesh.uvs[face[2]];
-    hit.albedo = item.texture->sample(uv.x(), uv.y());
-  } else if (!item.mesh.colors.empty()) {
-    hit.albedo = mix(item.mesh.colors[face[0]], item.mesh.colors[face[1]], item.mesh.colors[face[2]], b0, b1, b2);
-  } else {
-    hit.albedo = item.color;
-  }
-  return hit;
+  if (ray.hit.instID[0] == RTC_INVALID_GEOMETRY_ID) return Hit{};
+  return makeHit(impl_->items[ray.hit.instID[0]], int(ray.hit.instID[0]), ray.ray.tfar,
+                 Eigen::Vector3d(ray.hit.Ng_x, ray.hit.Ng_y, ray.hit.Ng_z), ray.hit.primID, ray.hit.u, ray.hit.v, direction);
 }
 
 }  // namespace aom::sim

@@ -57,8 +57,8 @@ TEST(Cli, RunOfTheEmbeddedDefaultConfiguresEveryInstanceAndWritesTheRunFolder) {
   EXPECT_NE(log.find("the modelling pipeline"), std::string::npos);
   EXPECT_NE(log.find("is not implemented yet"), std::string::npos);
   const std::string versions = aom::test::readFile(out / "versions.yaml");
-  EXPECT_NE(versions.find("plugin: fixture_camera"), std::string::npos);
-  EXPECT_NE(versions.find("libaom_fixtures.so"), std::string::npos);
+  EXPECT_NE(versions.find("plugin: sim_kinect_v1"), std::string::npos);
+  EXPECT_NE(versions.find("libaom_sim.so"), std::string::npos);
   const std::string config = aom::test::readFile(out / "config.yaml");
   EXPECT_NE(config.find("seed: 7"), std::string::npos);
   EXPECT_NE(config.find("elevation_deg: 35"), std::string::npos);  // defaults are written out

@@ -95,7 +95,8 @@ TEST(DefaultConfig, ValidatesAndFillsEveryDefault) {
   ASSERT_TRUE(problems.empty());
   const auto* camera = config.find("camera");
   ASSERT_NE(camera, nullptr);
-  EXPECT_EQ(camera->params.integer("width"), 160);      // schema default
+  EXPECT_EQ(camera->params.integer("width"), 640);      // schema default
+  EXPECT_EQ(camera->params.real("fx"), 525.0);          // schema default
   EXPECT_EQ(camera->params.text("world"), "world");     // from the file
   EXPECT_EQ(config.seed, 7u);
   // The world is constructed before the camera that refers to it.

@@ -30,11 +30,26 @@ TEST(KinectModel, QuantisedDepthsLieOnDisparitySteps) {
 
 TEST(KinectModel, NoReturnOutsideRangeOrBeyondTheIncidenceLimit) {
   KinectNoise model;
-  std::mt19937_64 rng(1);
-  EXPECT_TRUE(std::isnan(measureDepth(0.3, 0.0, model, rng)));
-  EXPECT_TRUE(std::isnan(measureDepth(4.5, 0.0, model, rng)));
-  EXPECT_TRUE(std::isnan(measureDepth(1.0, 80.0 * M_PI / 180, model, rng)));
-  EXPECT_FALSE(std::isnan(measureDepth(1.0, 0.1, model, rng)));
+  EXPECT_TRUE(std::isnan(measureDepth(0.3, 0.0, model, 0.0)));
+  EXPECT_TRUE(std::isnan(measureDepth(4.5, 0.0, model, 0.0)));
+  EXPECT_TRUE(std::isnan(measureDepth(1.0, 80.0 * M_PI / 180, model, 0.0)));
+  EXPECT_FALSE(std::isnan(measureDepth(1.0, 0.1, model, 0.0)));
+  // One sigma of noise moves the depth by sigma, then onto a disparity step.
+  const double sigma = axialSigma(1.0, 0.0);
+  EXPECT_NEAR(measureDepth(1.0, 0.0, model, 1.0), 1.0 + sigma, 0.5 * quantisationStep(1.0 + sigma, model) + 1e-6);
   model.enabled = false;
-  EXPECT_EQ(measureDepth(0.3, 1.5, model, rng), 0.3f);  // exact when disabled
+  EXPECT_EQ(measureDepth(0.3, 1.5, model, 0.0), 0.3f);  // exact when disabled
+}
+
+TEST(KinectModel, FastNormalDrawsHaveUnitVarianceAndRepeatPerSeed) {
+  FastNormal a(7), b(7);
+  double sum = 0, sum2 = 0;
+  const int n = 200000;
+  for (int i = 0; i < n; ++i) {
+    const double x = a();
+    EXPECT_EQ(x, b());
+    sum += x, sum2 += x * x;
+  }
+  EXPECT_NEAR(sum / n, 0.0, 0.01);
+  EXPECT_NEAR(sum2 / n, 1.0, 0.02);
 }

@@ -83,11 +83,11 @@ TEST(Cli, RunRefusesANonEmptyOutputFolder) {
 }
 
 TEST(Cli, SetOverridesAreValidatedAndNamedInMessages) {
-  const auto result = runAom("validate configs/default.yaml --set camera.width=8 --set camera.colour=true");
+  const auto result = runAom("validate configs/default.yaml --set camera.width=8 --set camera.elevaton_deg=30");
   EXPECT_EQ(result.exit_code, 2);
   EXPECT_NE(result.err.find("--set camera.width=8: camera.width: 8 is out of range [16, 4096] px\n"), std::string::npos)
       << result.err;
-  EXPECT_NE(result.err.find("--set camera.colour=true: camera.colour: unknown key; did you mean 'color'?"),
+  EXPECT_NE(result.err.find("--set camera.elevaton_deg=30: camera.elevaton_deg: unknown key; did you mean 'elevation_deg'?"),
             std::string::npos)
       << result.err;
   EXPECT_EQ(runAom("validate configs/default.yaml --set camera.width=320").exit_code, 0);

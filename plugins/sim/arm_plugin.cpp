@@ -55,15 +55,19 @@ class SimArm final : public Arm, private MotionCostModel {
   static ParamSchema parameters() {
     ParamSchema s;
     s.instance("world", "world", "world", "the mujoco_world whose gripper this arm drives");
-    s.reals("base_position", {0.0, -0.45, 0.3}, "m", "WAM shoulder (DH base frame) in the table frame").elements(3);
-    s.real("base_yaw_deg", 90.0, "deg", "WAM base rotation about the table normal (90: facing +y)").range(-360, 360);
+    // Default: at the far table edge, opposite the camera, facing it. From there
+    // the WAM reaches every push around the milk box and the 9 of its 17 support
+    // changes that fit the gripper; from the near long side it reached none,
+    // since it cannot point the hand away from itself at table height.
+    s.reals("base_position", {0.6, 0.0, 0.3}, "m", "WAM shoulder (DH base frame) in the table frame").elements(3);
+    s.real("base_yaw_deg", 180.0, "deg", "WAM base rotation about the table normal (180: facing -x)").range(-360, 360);
     s.real("tool_length", 0.18, "m", "WAM flange to the finger tips").range(0.0, 0.5);
     s.flag("check_reach", true, "refuse actions the WAM cannot reach (IK at every waypoint)");
     s.real("speed", 0.15, "m/s", "gripper speed in free space").range(0.01, 1.0);
     s.real("push_speed", 0.05, "m/s", "gripper speed while pushing or placing").range(0.005, 0.5);
     s.real("angular_speed", 1.2, "rad/s", "gripper rotation speed").range(0.05, 6.0);
     s.real("clearance", 0.03, "m", "distance kept before contact and after release").range(0.005, 0.2);
-    s.real("safe_height", 0.25, "m", "height of free-space moves above the table").range(0.05, 1.0);
+    s.real("safe_height", 0.2, "m", "lowest height of free-space moves above the table").range(0.05, 1.0);
     s.real("push_noise", 0.0, "m", "std of a random offset of every push contact (robustness runs)").range(0, 0.05);
     return s;
   }
@@ -254,7 +258,9 @@ class SimArm final : public Arm, private MotionCostModel {
     const Eigen::Matrix3d R_grasp = gripperRotation(-n1, closing);
     plan.grasp = pose(R_grasp, g);
     const Eigen::Vector3d pre = g + n1 * (0.06 + clearance_);
-    plan.clear_height = std::max(safe_height_, obb.T_W_B.translation().z() + obb.extents.norm() + 0.05);
+    // Free-space moves pass 6 cm above the object's top, now and after the change.
+    const double top_now = obb.T_W_B.translation().z() + 0.5 * std::abs((R_W_B * obb.extents).z());
+    plan.clear_height = std::max({safe_height_, top_now + 0.06, obb.extents[support_axis] + 0.06});
     plan.reach = {{"above the grasp", pose(R_grasp, Eigen::Vector3d(pre.x(), pre.y(), std::max(pre.z(), plan.clear_height)))},
                   {"before the grasp", pose(R_grasp, pre)},
                   {"grasp", plan.grasp, push_speed_ / speed_}};
@@ -303,9 +309,15 @@ class SimArm final : public Arm, private MotionCostModel {
 
   MotionEstimate estimatePush(const PushAction& action) const override { return estimatePath(pushPlan(action)); }
   MotionEstimate estimateSupportChange(const SupportChangeAction& action) const override {
-    const GraspPlan plan = graspPlan(action);
-    if (!plan.problem.empty()) return {false, 0.0, plan.problem};
-    return estimatePath(allWaypoints(plan));
+    const std::vector<GraspPlan> steps = supportChangeSteps(action);
+    if (!steps.front().problem.empty()) return {false, 0.0, steps.front().problem};
+    MotionEstimate total{true, 0.0, ""};
+    for (const GraspPlan& step : steps) {
+      const MotionEstimate estimate = estimatePath(allWaypoints(step));
+      if (!estimate.reachable) return estimate;
+      total.path_cost += estimate.path_cost;
+    }
+    return total;
   }
 
   bool reachableAnywhere() const {
@@ -361,7 +373,7 @@ class SimArm final : public Arm, private MotionCostModel {
   SimWorld* world_ = nullptr;
   std::unique_ptr<WamKinematics> wam_;
   bool check_reach_ = true;
-  double speed_ = 0.15, push_speed_ = 0.05, angular_speed_ = 1.2, clearance_ = 0.03, safe_height_ = 0.25, push_noise_ = 0.0;
+  double speed_ = 0.15, push_speed_ = 0.05, angular_speed_ = 1.2, clearance_ = 0.03, safe_height_ = 0.2, push_noise_ = 0.0;
   std::mt19937_64 rng_;
 };
 

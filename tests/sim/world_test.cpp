@@ -241,16 +241,52 @@ std::string sharedData() {
   return std::string(AOM_SOURCE_DIR) + "/../shared/data";
 }
 
-TEST(SimWorld, AYcbModelLoadsAndSettlesStanding) {
-  const std::string mesh = sharedData() + "/ycb/cracker_box/textured.obj";
+class YcbModel : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(YcbModel, LoadsSettlesAndStandsStill) {
+  const std::string mesh = sharedData() + "/ycb/" + GetParam() + "/textured.obj";
   if (!fs::exists(mesh)) GTEST_SKIP() << "../shared/data absent (" << mesh << "): set AOM_SHARED_DATA to run this test";
-  SimHost sim("world: {plugin: mujoco_world, object: 'mesh:" + mesh + "'}\n");
+  SimHost sim("world: {plugin: mujoco_world, object: 'mesh:" + mesh + "'}\ncamera: {plugin: sim_kinect_v1, noise: none}\n");
   const Pose3 pose = sim.truth().objectPose();
   EXPECT_GT(pose.translation().z(), 0.0);
-  const double settled_at = sim.world().time();
   sim.world().advance(1.0);
-  EXPECT_LT((sim.truth().objectPose().translation() - pose.translation()).norm(), 1e-3) << "still moving after settling";
-  EXPECT_GT(settled_at, 0.0);
+  const Pose3 later = sim.truth().objectPose();
+  EXPECT_LT((later.translation() - pose.translation()).norm(), 1e-3) << "still moving after settling";
+  EXPECT_LT(Eigen::AngleAxisd(later.linear() * pose.linear().transpose()).angle(), 0.01) << "still turning";
+  // Textured in the image: the object's pixels are not one flat colour.
+  const RgbdFrame frame = sim.camera().capture();
+  double sum = 0, sum2 = 0, n = 0;
+  for (std::size_t i = 0; i < frame.depth.size(); ++i) {
+    const Eigen::Vector3d p = frame.T_W_C * frame.intrinsics.backProject(double(i % frame.intrinsics.width),
+                                                                           double(i / frame.intrinsics.width), frame.depth[i]);
+    if (!std::isfinite(frame.depth[i]) || p.z() < 0.01) continue;
+    sum += frame.rgb[3 * i], sum2 += double(frame.rgb[3 * i]) * frame.rgb[3 * i], ++n;
+  }
+  ASSERT_GT(n, 1000) << "the object is in view";
+  EXPECT_GT(std::sqrt(sum2 / n - (sum / n) * (sum / n)), 10.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(SharedData, YcbModel,
+                         ::testing::Values("cracker_box", "sugar_box", "tomato_soup_can", "mustard_bottle"));
+
+TEST(SimArm, ReportsWhichOfTheSeventeenTasksTheWamReaches) {
+  SimHost sim(kWorld + kArm);
+  const char* tasks[] = {"+X-X", "+X+Z", "-X+X", "-X+Z", "+Y-Y", "+Y+Z", "-Y+Y", "-Y+Z", "+Z+X",
+                         "+Z-X", "+Z+Y", "+Z-Y", "+X+X", "-X-X", "+Y+Y", "-Y-Y", "+Z+Z"};
+  const MotionCostModel* cost = sim.arm().motionCost();
+  ASSERT_NE(cost, nullptr);
+  int reachable = 0;
+  for (const char* name : tasks) {
+    const std::string text(name);
+    const SupportTask task{*parseObbSide(text.substr(0, 2)), *parseObbSide(text.substr(2, 2))};
+    const MotionEstimate estimate = cost->estimateSupportChange({task, trueObb(sim.truth())});
+    reachable += estimate.reachable;
+    EXPECT_TRUE(estimate.reachable || !estimate.reason.empty()) << name;
+    std::cout << name << ": " << (estimate.reachable ? "reachable, path cost " + std::to_string(estimate.path_cost)
+                                                     : estimate.reason) << "\n";
+  }
+  std::cout << reachable << " of 17 tasks reachable for the milk box from the default WAM base\n";
+  EXPECT_GT(reachable, 0);
 }
 
 TEST(SimWorld, BadInputIsAClearError) {

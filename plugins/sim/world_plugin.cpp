@@ -51,6 +51,7 @@ class MujocoWorld final : public World, public SimWorld {
     s.integer("paper_sheets", 5, "", "colourful paper sheets on the table, landmarks for the camera").range(0, 20);
     s.real("gripper_max_opening", 0.15, "m", "widest finger opening (the Barrett hand spans 0.15 m)").range(0.02, 0.4);
     s.real("gripper_force_limit", 40.0, "N", "force limit of each finger").range(1.0, 500.0);
+    s.reals("gripper_finger", {0.09, 0.025, 0.012}, "m", "finger length, width and thickness").range(0.002, 0.3).elements(3);
     s.reals("gripper_park", {0.15, -0.55, 0.45}, "m", "where the gripper waits between actions").elements(3);
     s.real("timestep", 0.002, "s", "physics time step").range(0.0002, 0.01);
     s.real("friction_jitter", 0.0, "", "friction scaled by U(1-j, 1+j) per seed (robustness runs)").range(0.0, 0.9);
@@ -80,6 +81,9 @@ class MujocoWorld final : public World, public SimWorld {
     config.seed = context.seed();
     config.gripper.max_opening = params.real("gripper_max_opening");
     config.gripper.force_limit = params.real("gripper_force_limit");
+    config.gripper.finger_length = params.reals("gripper_finger")[0];
+    config.gripper.finger_width = params.reals("gripper_finger")[1];
+    config.gripper.finger_thickness = params.reals("gripper_finger")[2];
     config.gripper_park = Pose3(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()));  // fingers down
     config.gripper_park.translation() = vector3(params.reals("gripper_park"));
     checkFitsOnTable(config);

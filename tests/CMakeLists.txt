@@ -83,3 +83,24 @@ if(TARGET aom_sim_core)
     sim/world_test.cpp)
   target_link_libraries(aom_sim_tests PRIVATE aom_sim_core)
 endif()
+
+# Perception against the simulated world's ground truth.
+if(TARGET aom_sim_core)
+  aom_test(aom_perception_tests DEPENDS aom_sim SOURCES
+    sim/sim_host.cpp
+    perception/perception_support.cpp
+    perception/segmenter_test.cpp
+    perception/features_test.cpp
+    perception/registration_test.cpp
+    perception/loop_optimizer_test.cpp
+    perception/model_test.cpp)
+  target_include_directories(aom_perception_tests PRIVATE sim perception)
+  foreach(plugin_target aom_table_cluster aom_opencv_features aom_registration aom_loop_optimizers)
+    if(TARGET ${plugin_target})
+      add_dependencies(aom_perception_tests ${plugin_target})
+    endif()
+  endforeach()
+  if(TARGET aom_perception)
+    target_link_libraries(aom_perception_tests PRIVATE aom_perception)
+  endif()
+endif()

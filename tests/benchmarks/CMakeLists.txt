@@ -13,3 +13,21 @@ if(TARGET aom_sim_core)
   target_compile_definitions(aom-bench-world PRIVATE AOM_PLUGIN_DIR="${AOM_PLUGIN_OUTPUT_DIRECTORY}")
   add_dependencies(aom-bench-world aom_sim)
 endif()
+
+# aom-bench-perception: our ICP against PCL and Open3D, the four feature
+# plugins, and the per-frame perception time, on the same simulated frames.
+if(TARGET aom_sim_core AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/perception_bench.cpp)
+  find_package(PCL 1.13 REQUIRED COMPONENTS common registration features kdtree search filters)
+  find_package(Open3D REQUIRED)
+  add_executable(aom-bench-perception perception_bench.cpp
+    ${PROJECT_SOURCE_DIR}/tests/sim/sim_host.cpp ${PROJECT_SOURCE_DIR}/tests/perception/perception_support.cpp)
+  target_include_directories(aom-bench-perception PRIVATE ${PROJECT_SOURCE_DIR}/tests/sim
+    ${PROJECT_SOURCE_DIR}/tests/perception ${PCL_INCLUDE_DIRS})
+  target_compile_definitions(aom-bench-perception PRIVATE ${PCL_DEFINITIONS} AOM_PLUGIN_DIR="${AOM_PLUGIN_OUTPUT_DIRECTORY}")
+  target_link_libraries(aom-bench-perception PRIVATE aom::framework ${PCL_LIBRARIES} Open3D::Open3D)
+  foreach(plugin_target aom_sim aom_table_cluster aom_opencv_features aom_registration)
+    if(TARGET ${plugin_target})
+      add_dependencies(aom-bench-perception ${plugin_target})
+    endif()
+  endforeach()
+endif()

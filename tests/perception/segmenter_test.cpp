@@ -1,0 +1,88 @@
+// table_cluster against the simulated world's ground truth.
+#include <gtest/gtest.h>
+
+#include <aom/segmenter.hpp>
+
+#include "aom/core/config.hpp"
+#include "aom/core/instances.hpp"
+#include "perception_support.hpp"
+
+namespace {
+
+using namespace aom;
+
+/// A table_cluster instance built through the host.
+class SegmenterHost {
+ public:
+  explicit SegmenterHost(const std::string& yaml = "segmenter: {plugin: table_cluster}\n") {
+    core::ConfigRequest request;
+    request.embedded_text = yaml;
+    request.use_default_plugin_paths = false;
+    request.extra_plugin_paths = {AOM_PLUGIN_DIR};
+    core::Problems problems;
+    const auto config = core::resolveConfig(request, registry_, problems);
+    if (!problems.empty()) throw Error(problems.formatted().front());
+    instances_ = std::make_unique<core::InstanceSet>(config, registry_, log_, "/tmp");
+  }
+  Segmenter& get() { return *instances_->get<Segmenter>("segmenter"); }
+
+ private:
+  core::PluginRegistry registry_;
+  core::RunLog log_{LogLevel::Warn};
+  std::unique_ptr<core::InstanceSet> instances_;
+};
+
+bool insideBox(const Eigen::Vector3f& p_W, const Pose3& T_W_O, double margin) {
+  const Eigen::Vector3d p = T_W_O.inverse() * p_W.cast<double>();
+  return std::abs(p.x()) < 0.064 + margin && std::abs(p.y()) < 0.1285 + margin && std::abs(p.z()) < 0.0595 + margin;
+}
+
+TEST(TableCluster, FindsTheMilkBoxWithItsPixelsNormalsAndColours) {
+  const test::TruthFrame truth = test::frameAtYaw(20.0, "kinect_v1");
+  SegmenterHost host;
+  const Segmentation result = host.get().segment(truth.frame);
+  ASSERT_TRUE(result.found) << result.reason;
+  ASSERT_TRUE(result.object_W.hasNormals() && result.object_W.hasColors() && result.object_W.hasPixels());
+  std::size_t inside = 0;
+  for (const auto& p : result.object_W.xyz) inside += insideBox(p, truth.T_W_O, 0.01);
+  EXPECT_GT(double(inside) / double(result.object_W.size()), 0.98) << "points on the box, 1 cm tolerance";
+  // Recall: the object pixels of ground truth (above the table, near the box) are in the mask.
+  std::size_t found = 0, total = 0;
+  for (std::size_t i = 0; i < truth.object_W.size(); ++i) {
+    if (!insideBox(truth.object_W.xyz[i], truth.T_W_O, 0.0)) continue;
+    ++total;
+    found += result.mask.data[std::size_t(truth.object_W.pixel[i])];
+  }
+  ASSERT_GT(total, 5000u);
+  EXPECT_GT(double(found) / double(total), 0.97) << found << " of " << total;
+  // Normals on the top face point up.
+  std::vector<double> top_angles;
+  for (std::size_t i = 0; i < result.object_W.size(); ++i) {
+    const Eigen::Vector3d p = truth.T_W_O.inverse() * result.object_W.xyz[i].cast<double>();
+    if (p.z() > 0.055 && std::abs(p.x()) < 0.05 && std::abs(p.y()) < 0.11)
+      top_angles.push_back(std::acos(std::clamp(double(result.object_W.normals[i].z()), -1.0, 1.0)) * 180 / M_PI);
+  }
+  ASSERT_GT(top_angles.size(), 500u);
+  std::nth_element(top_angles.begin(), top_angles.begin() + long(top_angles.size() / 2), top_angles.end());
+  EXPECT_LT(top_angles[top_angles.size() / 2], 10.0) << "median normal angle on the top face, deg";
+  // The centroid of the visible surface lies towards the camera from the box centre.
+  EXPECT_LT((result.centroid_W - truth.T_W_O.translation()).head<2>().norm(), 0.07);
+}
+
+TEST(TableCluster, NoDepthOrNoObjectIsANamedObjectLostResult) {
+  test::TruthFrame truth = test::frameAtYaw(0.0, "none");
+  SegmenterHost host;
+  RgbdFrame empty = truth.frame;
+  std::fill(empty.depth.begin(), empty.depth.end(), NAN);
+  const Segmentation none = host.get().segment(empty);
+  EXPECT_FALSE(none.found);
+  EXPECT_EQ(none.reason.rfind("object lost: ", 0), 0u) << none.reason;
+
+  // Only the table in the crop: the object stands far from where we look.
+  SegmenterHost elsewhere("segmenter: {plugin: table_cluster, start_position: [0.45, -0.3], workspace_radius: 0.1}\n");
+  const Segmentation table_only = elsewhere.get().segment(truth.frame);
+  EXPECT_FALSE(table_only.found);
+  EXPECT_FALSE(table_only.reason.empty());
+}
+
+}  // namespace

@@ -23,6 +23,8 @@ target_compile_definitions(aom_framework
 target_link_libraries(aom_framework PUBLIC aom::sdk yaml-cpp spdlog::spdlog ${CMAKE_DL_LIBS})
 set_target_properties(aom_framework PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+add_subdirectory(perception)
+
 # The embedded default config: `aom run` without a file runs configs/default.yaml.
 set(AOM_DEFAULT_CONFIG_FILE ${PROJECT_SOURCE_DIR}/configs/default.yaml)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${AOM_DEFAULT_CONFIG_FILE})

@@ -1,0 +1,31 @@
+#pragma once
+// Registering one rotation loop's partial model to the model so far: ICP from
+// the motion the arm was asked for; when ICP's fitness stays low, a global
+// registration (PCL FPFH + SampleConsensusPrerejective) refined by ICP.
+#include <aom/registration.hpp>
+
+namespace aom::perception {
+
+struct InterLoopOptions {
+  double min_fitness = 0.6;        ///< below this, the ICP result is not trusted
+  double voxel = 0.004;            ///< downsampling for the global step, metres
+  double feature_radius = 0.025;   ///< FPFH radius, metres
+  double normal_radius = 0.01;     ///< normals for FPFH, metres
+  int ransac_iterations = 20000;
+  int global_attempts = 4;          ///< global candidates, refined and compared with the prior
+  double inlier_distance = 0.006;  ///< metres
+  unsigned seed = 1;
+};
+
+struct InterLoopResult {
+  RegistrationResult registration;  ///< the final refinement
+  bool used_global = false;         ///< the fallback ran
+  bool succeeded = false;           ///< final fitness >= min_fitness
+};
+
+/// `loop_model`: the new loop's model (source); `model`: the model so far
+/// (target); `prior`: T_model_loop from the arm's intended motion.
+InterLoopResult registerLoop(const PointCloud& loop_model, const PointCloud& model, const Pose3& prior,
+                             Registration& icp, const InterLoopOptions& options = {});
+
+}  // namespace aom::perception

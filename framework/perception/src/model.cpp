@@ -1,0 +1,186 @@
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <numeric>
+#include <sstream>
+
+#include <pcl/filters/statistical_outlier_removal.h>
+#include <pcl/filters/voxel_grid.h>
+#include <pcl/kdtree/kdtree_flann.h>
+#include <pcl/point_types.h>
+
+#include <aom/errors.hpp>
+
+#include "aom/perception/model.hpp"
+#include "aom/perception/quality.hpp"
+
+namespace aom::perception {
+
+namespace {
+
+pcl::PointCloud<pcl::PointXYZRGBNormal>::Ptr toPcl(const PointCloud& cloud) {
+  pcl::PointCloud<pcl::PointXYZRGBNormal>::Ptr out(new pcl::PointCloud<pcl::PointXYZRGBNormal>);
+  out->reserve(cloud.size());
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    pcl::PointXYZRGBNormal p;
+    p.getVector3fMap() = cloud.xyz[i];
+    if (cloud.hasColors()) p.r = cloud.rgb[i].r, p.g = cloud.rgb[i].g, p.b = cloud.rgb[i].b;
+    p.getNormalVector3fMap() = cloud.hasNormals() ? cloud.normals[i] : Eigen::Vector3f::Zero();
+    out->push_back(p);
+  }
+  return out;
+}
+
+PointCloud fromPcl(const pcl::PointCloud<pcl::PointXYZRGBNormal>& cloud, bool colors, bool normals) {
+  PointCloud out;
+  for (const auto& p : cloud) {
+    out.xyz.push_back(p.getVector3fMap());
+    if (colors) out.rgb.push_back({p.r, p.g, p.b});
+    if (normals) {
+      const Eigen::Vector3f n = p.getNormalVector3fMap();
+      out.normals.push_back(n.norm() > 1e-6f ? n.normalized() : Eigen::Vector3f::UnitZ());
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+PointCloud transformed(const PointCloud& cloud, const Pose3& T) {
+  PointCloud out = cloud;
+  const Eigen::Affine3f Tf = T.cast<float>();
+  for (auto& p : out.xyz) p = Tf * p;
+  for (auto& n : out.normals) n = Tf.linear() * n;
+  return out;
+}
+
+PointCloud fuseVoxelGrid(const std::vector<PointCloud>& clouds, double voxel) {
+  if (!(voxel > 0.0)) throw InvalidInputError("fuseVoxelGrid: voxel must be > 0 m; got " + std::to_string(voxel));
+  pcl::PointCloud<pcl::PointXYZRGBNormal>::Ptr all(new pcl::PointCloud<pcl::PointXYZRGBNormal>);
+  bool colors = true, normals = true;
+  for (const auto& cloud : clouds) {
+    if (cloud.empty()) continue;
+    colors &= cloud.hasColors();
+    normals &= cloud.hasNormals();
+    *all += *toPcl(cloud);
+  }
+  if (all->empty()) return {};
+  // PCL's voxel grid averages every field, colour and normals included.
+  pcl::VoxelGrid<pcl::PointXYZRGBNormal> grid;
+  grid.setInputCloud(all);
+  grid.setLeafSize(float(voxel), float(voxel), float(voxel));
+  grid.setDownsampleAllData(true);
+  pcl::PointCloud<pcl::PointXYZRGBNormal> fused;
+  grid.filter(fused);
+  return fromPcl(fused, colors, normals);
+}
+
+PointCloud removeStatisticalOutliers(const PointCloud& cloud, int neighbours, double std_ratio) {
+  if (int(cloud.size()) <= neighbours) return cloud;
+  pcl::PointCloud<pcl::PointXYZRGBNormal>::Ptr points = toPcl(cloud);
+  pcl::StatisticalOutlierRemoval<pcl::PointXYZRGBNormal> filter;
+  filter.setInputCloud(points);
+  filter.setMeanK(neighbours);
+  filter.setStddevMulThresh(std_ratio);
+  pcl::PointCloud<pcl::PointXYZRGBNormal> kept;
+  filter.filter(kept);
+  return fromPcl(kept, cloud.hasColors(), cloud.hasNormals());
+}
+
+QualityFigures computeQuality(const PointCloud& cloud, int k, double radius) {
+  QualityFigures figures;
+  figures.k = k;
+  figures.radius = radius;
+  if (int(cloud.size()) <= k) return figures;
+  pcl::PointCloud<pcl::PointXYZ>::Ptr points(new pcl::PointCloud<pcl::PointXYZ>);
+  for (const auto& p : cloud.xyz) points->push_back({p.x(), p.y(), p.z()});
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  tree.setInputCloud(points);
+  std::vector<int> indices;
+  std::vector<float> squared;
+  figures.mean_knn_distance.reserve(cloud.size());
+  figures.neighbours_within.reserve(cloud.size());
+  for (const auto& p : *points) {
+    tree.nearestKSearch(p, k + 1, indices, squared);  // the first is the point itself
+    double sum = 0.0;
+    int within = 0;
+    for (std::size_t j = 1; j < squared.size(); ++j) {
+      sum += std::sqrt(double(squared[j]));
+      within += std::sqrt(double(squared[j])) <= radius;
+    }
+    // Beyond K neighbours, count the rest of the radius with a radius search.
+    if (within == k) within = tree.radiusSearch(p, radius, indices, squared) - 1;
+    figures.mean_knn_distance.push_back(sum / double(squared.size() - 1));
+    figures.neighbours_within.push_back(within);
+  }
+  return figures;
+}
+
+double Histogram::mean() const {
+  double sum = 0, n = 0;
+  for (std::size_t i = 0; i < counts.size(); ++i) {
+    sum += (lo + (double(i) + 0.5) * binWidth()) * double(counts[i]);
+    n += double(counts[i]);
+  }
+  return n > 0 ? sum / n : 0.0;
+}
+
+Histogram histogram(const std::vector<double>& values, double lo, double hi, int bins) {
+  if (!(hi > lo) || bins < 1) throw InvalidInputError("histogram: need hi > lo and bins >= 1");
+  Histogram h{lo, hi, std::vector<std::size_t>(std::size_t(bins), 0)};
+  for (const double v : values) {
+    const int bin = std::clamp(int(std::floor((v - lo) / h.binWidth())), 0, bins - 1);
+    ++h.counts[std::size_t(bin)];
+  }
+  return h;
+}
+
+void writeHistogramCsv(const std::string& path, const Histogram& before, const Histogram& after) {
+  std::ofstream out(path);
+  out << "bin_start,bin_end,before,after\n";
+  for (std::size_t i = 0; i < before.counts.size(); ++i)
+    out << before.lo + double(i) * before.binWidth() << ',' << before.lo + double(i + 1) * before.binWidth() << ','
+        << before.counts[i] << ',' << (i < after.counts.size() ? after.counts[i] : 0) << '\n';
+  if (!out) throw Error("cannot write " + path);
+}
+
+void writeHistogramSvg(const std::string& path, const Histogram& before, const Histogram& after, const std::string& title,
+                       const std::string& x_label) {
+  const double width = 640, height = 360, left = 60, right = 20, top = 40, bottom = 50;
+  const std::size_t bins = before.counts.size();
+  std::size_t peak = 1;
+  for (std::size_t i = 0; i < bins; ++i) peak = std::max({peak, before.counts[i], i < after.counts.size() ? after.counts[i] : 0});
+  const double bar = (width - left - right) / double(bins);
+  std::ostringstream svg;
+  svg << "<svg xmlns='http://www.w3.org/2000/svg' width='" << width << "' height='" << height
+      << "' font-family='sans-serif' font-size='12'>\n<rect width='100%' height='100%' fill='white'/>\n"
+      << "<text x='" << width / 2 << "' y='22' text-anchor='middle' font-size='14'>" << title << "</text>\n";
+  const auto bars = [&](const Histogram& h, const char* colour, double shift) {
+    for (std::size_t i = 0; i < bins && i < h.counts.size(); ++i) {
+      const double bar_height = (height - top - bottom) * double(h.counts[i]) / double(peak);
+      svg << "<rect x='" << left + double(i) * bar + shift * bar << "' y='" << height - bottom - bar_height << "' width='"
+          << bar / 2 << "' height='" << bar_height << "' fill='" << colour << "'/>\n";
+    }
+  };
+  bars(before, "#d95f02", 0.0);
+  bars(after, "#1b9e77", 0.5);
+  svg << "<line x1='" << left << "' y1='" << height - bottom << "' x2='" << width - right << "' y2='" << height - bottom
+      << "' stroke='black'/>\n<line x1='" << left << "' y1='" << top << "' x2='" << left << "' y2='" << height - bottom
+      << "' stroke='black'/>\n";
+  for (int t = 0; t <= 4; ++t) {
+    const double x = left + (width - left - right) * t / 4.0;
+    svg << "<text x='" << x << "' y='" << height - bottom + 16 << "' text-anchor='middle'>"
+        << before.lo + (before.hi - before.lo) * t / 4.0 << "</text>\n";
+  }
+  svg << "<text x='" << width / 2 << "' y='" << height - 10 << "' text-anchor='middle'>" << x_label << "</text>\n"
+      << "<text x='15' y='" << height / 2 << "' transform='rotate(-90 15 " << height / 2
+      << ")' text-anchor='middle'>points (max " << peak << ")</text>\n"
+      << "<rect x='" << width - 190 << "' y='34' width='12' height='12' fill='#d95f02'/><text x='" << width - 172
+      << "' y='45'>before loop optimisation</text>\n<rect x='" << width - 190
+      << "' y='52' width='12' height='12' fill='#1b9e77'/><text x='" << width - 172 << "' y='63'>after</text>\n</svg>\n";
+  std::ofstream out(path);
+  out << svg.str();
+  if (!out) throw Error("cannot write " + path);
+}
+
+}  // namespace aom::perception

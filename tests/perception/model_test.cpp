@@ -1,0 +1,181 @@
+// Model merging, quality figures and inter-loop registration.
+#include <filesystem>
+#include <fstream>
+#include <numeric>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include <aom/registration.hpp>
+
+#include "aom/core/config.hpp"
+#include "aom/core/instances.hpp"
+#include "aom/perception/inter_loop.hpp"
+#include "aom/perception/model.hpp"
+#include "aom/perception/quality.hpp"
+#include "perception_support.hpp"
+
+namespace {
+
+using namespace aom;
+namespace fs = std::filesystem;
+
+/// A square grid of points on z = 0 with the given spacing.
+PointCloud grid(int n, double spacing) {
+  PointCloud cloud;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) cloud.xyz.emplace_back(float(i * spacing), float(j * spacing), 0.0f);
+  return cloud;
+}
+
+TEST(ModelFusion, AveragesPositionColourAndNormalPerVoxel) {
+  PointCloud a = grid(10, 0.01), b = a;
+  a.rgb.assign(a.size(), {10, 20, 30});
+  b.rgb.assign(b.size(), {30, 40, 50});
+  a.normals.assign(a.size(), Eigen::Vector3f::UnitZ());
+  b.normals.assign(b.size(), Eigen::Vector3f::UnitX());
+  const PointCloud fused = perception::fuseVoxelGrid({a, b}, 0.005);
+  ASSERT_EQ(fused.size(), 100u);  // one voxel per grid point
+  for (std::size_t i = 0; i < fused.size(); ++i) {
+    EXPECT_EQ(fused.rgb[i], (Rgb{20, 30, 40}));
+    EXPECT_TRUE(fused.normals[i].isApprox(Eigen::Vector3f(1, 0, 1).normalized(), 1e-5f));
+  }
+  EXPECT_THROW(perception::fuseVoxelGrid({a}, 0.0), InvalidInputError);
+}
+
+TEST(ModelFusion, StatisticalOutlierRemovalDropsStrayPoints) {
+  PointCloud cloud = grid(40, 0.002);
+  for (int i = 0; i < 10; ++i) cloud.xyz.emplace_back(0.04f, 0.04f, 0.05f + 0.02f * float(i));
+  const PointCloud kept = perception::removeStatisticalOutliers(cloud, 20, 2.0);
+  for (const auto& p : kept.xyz) EXPECT_LT(p.z(), 0.01f);
+  EXPECT_GE(kept.size(), 1600u * 98 / 100);
+}
+
+TEST(QualityFigures, MatchTheLatticeAnalytically) {
+  const PointCloud cloud = grid(41, 0.001);
+  // 2.5 mm: no lattice point lies on the circle, so float rounding cannot flip a count.
+  const auto figures = perception::computeQuality(cloud, 100, 0.0025);
+  // The centre point: the 100 nearest lattice offsets and those within 2.5 mm.
+  std::vector<double> offsets;
+  int within = 0;
+  for (int i = -10; i <= 10; ++i)
+    for (int j = -10; j <= 10; ++j) {
+      if (i == 0 && j == 0) continue;
+      const double d = 0.001 * std::hypot(i, j);
+      offsets.push_back(d);
+      within += d <= 0.0025;
+    }
+  std::sort(offsets.begin(), offsets.end());
+  const double expected_mean = std::accumulate(offsets.begin(), offsets.begin() + 100, 0.0) / 100.0;
+  const std::size_t centre = 20 * 41 + 20;
+  EXPECT_NEAR(figures.mean_knn_distance[centre], expected_mean, 1e-6);
+  EXPECT_EQ(figures.neighbours_within[centre], within);
+  EXPECT_EQ(within, 20);  // 4 at 1 mm, 4 at 1.41, 4 at 2, 8 at 2.24
+}
+
+TEST(QualityFigures, HistogramsShowMisalignmentAndAreWrittenAsCsvAndSvg) {
+  // Two copies of a surface: aligned, and 2 mm apart (like two frames before optimisation).
+  const PointCloud surface = grid(60, 0.002);
+  PointCloud aligned = surface, misaligned = surface;
+  for (const auto& p : surface.xyz) {
+    aligned.xyz.push_back(p + Eigen::Vector3f(0.0005f, 0.0005f, 0.0f));
+    misaligned.xyz.push_back(p + Eigen::Vector3f(0.0f, 0.0f, 0.002f));
+  }
+  const auto before = perception::computeQuality(misaligned), after = perception::computeQuality(aligned);
+  const auto h_before = perception::histogram(before.mean_knn_distance, 0.0, 0.02, 40);
+  const auto h_after = perception::histogram(after.mean_knn_distance, 0.0, 0.02, 40);
+  EXPECT_LT(h_after.mean(), h_before.mean());
+  const fs::path folder = fs::temp_directory_path() / "aom_quality_test";
+  fs::create_directories(folder);
+  perception::writeHistogramCsv((folder / "q.csv").string(), h_before, h_after);
+  perception::writeHistogramSvg((folder / "q.svg").string(), h_before, h_after, "mean distance to K = 100 neighbours",
+                                "metres");
+  std::ifstream csv(folder / "q.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header, "bin_start,bin_end,before,after");
+  EXPECT_GT(fs::file_size(folder / "q.svg"), 1000u);
+  fs::remove_all(folder);
+}
+
+/// The registration plugin through the host.
+class RegistrationHost {
+ public:
+  explicit RegistrationHost(const std::string& plugin) {
+    core::ConfigRequest request;
+    request.embedded_text = "registration: {plugin: " + plugin + "}\n";
+    request.use_default_plugin_paths = false;
+    request.extra_plugin_paths = {AOM_PLUGIN_DIR};
+    core::Problems problems;
+    const auto config = core::resolveConfig(request, registry_, problems);
+    if (!problems.empty()) throw Error(problems.formatted().front());
+    instances_ = std::make_unique<core::InstanceSet>(config, registry_, log_, "/tmp");
+  }
+  Registration& get() { return *instances_->get<Registration>("registration"); }
+
+ private:
+  core::PluginRegistry registry_;
+  core::RunLog log_{LogLevel::Warn};
+  std::unique_ptr<core::InstanceSet> instances_;
+};
+
+/// The milk box's side and top faces as one loop would see them, in its own frame.
+PointCloud loopModelOfBox() {
+  std::vector<PointCloud> views;
+  for (const double yaw : {0.0, 90.0, 180.0, 270.0}) {
+    const test::TruthFrame f = test::frameAtYaw(yaw, "none");
+    views.push_back(perception::transformed(f.object_W, f.T_W_O.inverse()));
+  }
+  return perception::fuseVoxelGrid(views, 0.003);
+}
+
+struct FlipCase {
+  PointCloud model, loop;
+  Pose3 truth;  ///< T_model_loop
+};
+
+/// The box turned over (+Z down): its second loop sees everything but the old top.
+FlipCase flipCase() {
+  FlipCase c;
+  const PointCloud box = loopModelOfBox();
+  c.model = box;
+  PointCloud unseen_top_removed;
+  for (std::size_t i = 0; i < box.size(); ++i)
+    if (box.xyz[i].z() < 0.055f) {
+      unseen_top_removed.xyz.push_back(box.xyz[i]);
+      unseen_top_removed.rgb.push_back(box.rgb[i]);
+    }
+  Pose3 flip(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()));
+  flip.translation() = Eigen::Vector3d(0.05, -0.02, 0.0);
+  c.loop = perception::transformed(unseen_top_removed, flip);
+  c.truth = flip.inverse();
+  return c;
+}
+
+Pose3 offPrior(const Pose3& truth, double degrees, double metres) {
+  Pose3 error(Eigen::AngleAxisd(degrees * M_PI / 180, Eigen::Vector3d(0.3, 0.2, 1).normalized()));
+  error.translation() = Eigen::Vector3d(metres, 0, 0);
+  return error * truth;
+}
+
+TEST(InterLoopRegistration, RecoversAFlipFromAPriorOff30DegreesAnd3cm) {
+  const FlipCase c = flipCase();
+  RegistrationHost icp("icp_color_point_to_plane");
+  const auto result = perception::registerLoop(c.loop, c.model, offPrior(c.truth, 30, 0.03), icp.get());
+  ASSERT_TRUE(result.succeeded) << "fitness " << result.registration.fitness;
+  EXPECT_LT(test::rotationErrorDeg(result.registration.T_target_source, c.truth), 2.0);
+  EXPECT_LT(test::translationError(result.registration.T_target_source, c.truth), 0.005);
+  std::cout << "fallback used: " << (result.used_global ? "yes" : "no") << "\n";
+}
+
+TEST(InterLoopRegistration, FallsBackToGlobalRegistrationWhenIcpCannotConverge) {
+  const FlipCase c = flipCase();
+  RegistrationHost icp("icp_color_point_to_plane");
+  const auto result = perception::registerLoop(c.loop, c.model, offPrior(c.truth, 70, 0.06), icp.get());
+  EXPECT_TRUE(result.used_global);
+  ASSERT_TRUE(result.succeeded) << "fitness " << result.registration.fitness;
+  EXPECT_LT(test::rotationErrorDeg(result.registration.T_target_source, c.truth), 2.0);
+  EXPECT_LT(test::translationError(result.registration.T_target_source, c.truth), 0.005);
+}
+
+}  // namespace

@@ -1,4 +1,6 @@
 // table_cluster against the simulated world's ground truth.
+#include <chrono>
+
 #include <gtest/gtest.h>
 
 #include <aom/segmenter.hpp>
@@ -40,7 +42,10 @@ bool insideBox(const Eigen::Vector3f& p_W, const Pose3& T_W_O, double margin) {
 TEST(TableCluster, FindsTheMilkBoxWithItsPixelsNormalsAndColours) {
   const test::TruthFrame truth = test::frameAtYaw(20.0, "kinect_v1");
   SegmenterHost host;
+  const auto start = std::chrono::steady_clock::now();
   const Segmentation result = host.get().segment(truth.frame);
+  std::cout << "table_cluster: " << result.object_W.size() << " points in "
+            << std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() << " ms\n";
   ASSERT_TRUE(result.found) << result.reason;
   ASSERT_TRUE(result.object_W.hasNormals() && result.object_W.hasColors() && result.object_W.hasPixels());
   std::size_t inside = 0;
@@ -83,6 +88,20 @@ TEST(TableCluster, NoDepthOrNoObjectIsANamedObjectLostResult) {
   const Segmentation table_only = elsewhere.get().segment(truth.frame);
   EXPECT_FALSE(table_only.found);
   EXPECT_FALSE(table_only.reason.empty());
+}
+
+}  // namespace
+
+namespace {
+
+TEST(TableCluster, ThePclMethodFindsTheSameObject) {
+  const aom::test::TruthFrame truth = aom::test::frameAtYaw(20.0, "kinect_v1");
+  SegmenterHost organised, pcl("segmenter: {plugin: table_cluster, method: pcl}\n");
+  const aom::Segmentation a = organised.get().segment(truth.frame), b = pcl.get().segment(truth.frame);
+  ASSERT_TRUE(a.found && b.found);
+  std::size_t common = 0;
+  for (std::size_t i = 0; i < a.mask.data.size(); ++i) common += a.mask.data[i] && b.mask.data[i];
+  EXPECT_GT(double(common), 0.97 * double(std::max(a.object_W.size(), b.object_W.size())));
 }
 
 }  // namespace

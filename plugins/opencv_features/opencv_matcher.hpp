@@ -1,0 +1,45 @@
+#pragma once
+// The part every matcher of this library shares: object mask, detection,
+// ratio-test matching, lifting to 3-D with depth and the rigid RANSAC. A
+// plugin only says which OpenCV detector to use and declares its parameters.
+#include <opencv2/features2d.hpp>
+
+#include <aom/features.hpp>
+
+#include "descriptor_matching.hpp"
+#include "feature_cache.hpp"
+#include "keypoint_detection.hpp"
+#include "rigid_ransac.hpp"
+
+namespace aom::opencv_features {
+
+class OpenCvMatcher : public FeatureMatcher {
+ public:
+  /// Declares the keys every matcher reads. `crop_margin` is the plugin's
+  /// default margin; `float_descriptors` adds the FLANN setting.
+  static void declareSharedParameters(ParamSchema& schema, std::int64_t crop_margin, bool float_descriptors);
+
+ protected:
+  void onConfigure(const Params& params, Context& context) final;
+  InitialGuess doEstimate(const RgbdFrame& previous, const ImageMask& previous_mask, const RgbdFrame& current,
+                          const ImageMask& current_mask) final;
+
+  /// The detector and describer, built from the plugin's own keys. Throw
+  /// ConfigError for rules that span several keys.
+  virtual cv::Ptr<cv::Feature2D> createDetector(const Params& params) const = 0;
+
+ private:
+  InitialGuess estimateWithOpenCv(const RgbdFrame& previous, const ImageMask& previous_mask, const RgbdFrame& current,
+                                  const ImageMask& current_mask);
+  FrameFeatures describe(const RgbdFrame& frame, const ImageMask& mask, const char* which);
+  InitialGuess fallback(InitialGuess guess, const std::string& reason) const;
+
+  cv::Ptr<cv::Feature2D> detector_;
+  int crop_margin_ = -1;
+  int min_inliers_ = 12;
+  MatchingOptions matching_;
+  RansacOptions ransac_;
+  FeatureCache cache_{0};
+};
+
+}  // namespace aom::opencv_features

@@ -59,7 +59,9 @@ class VoxelMap {
 /// the input point nearest the mean), plus each voxel's scatter matrix about
 /// its mean. Normals then come from PCA over a voxel's 3 x 3 x 3
 /// neighbourhood with no nearest-neighbour search: 27 hash look-ups instead
-/// of a 10-NN query (figures in cloud_ops.cpp). Voxels appear in the order
+/// of a 10-NN query. Measured on the 4 mm level of a milk-box frame: 0.78 us
+/// a normal, against 1.5 us for 10-NN PCA with the own kd-tree and 4.0 us
+/// for pcl::NormalEstimation (k = 10, its kd-tree included). Voxels appear in the order
 /// their first point appears, so everything is deterministic.
 class VoxelLevel {
  public:

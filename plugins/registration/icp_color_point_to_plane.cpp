@@ -115,7 +115,8 @@ std::int32_t pairFor(const LevelClouds& c, std::size_t i, const Eigen::Vector3f&
   const WorkCloud& target = c.target->points();
   if (nearest < 0 || !rules.use_color || !rules.color_guided || !c.source.hasColor() || !target.hasColor()) return nearest;
   // A nearest voxel of about the same colour is kept: searching its
-  // neighbourhood would rarely change the pair (it halved the matching time).
+  // neighbourhood would rarely change the pair (18.8 -> 17.6 ms per
+  // alignment of the push loop, same errors).
   const float sigma2 = float(rules.color_sigma * rules.color_sigma);
   if (colorDistance2(c.source.color[i], target.color[std::size_t(nearest)]) < 0.25f * sigma2) return nearest;
   int found = 0;
@@ -185,7 +186,7 @@ class IcpColorPointToPlane final : public Registration {
     // Two levels suffice from an identity guess 10 deg / 3.5 cm off (the push
     // loop); the fine level's tolerances sit at the jitter of colour-guided
     // pairs (~1e-4 rad per update), far below the error (~0.1 deg, 0.3 mm).
-    declareIcpSettings(s, {{0.012, 0.004}, {0.04, 0.01}, {15, 20}, 2000, 0, 2e-4, 1e-4});
+    declareIcpSettings(s, {{0.012, 0.004}, {0.04, 0.01}, {15, 20}, 3000, 0, 2e-4, 1e-4});
     s.flag("use_color", true, "weight and reject correspondences by colour similarity (off: geometry only)");
     s.real("color_sigma", 0.1, "", "colour distance (RGB in [0, 1], divided by sqrt 3) at which a pair's weight "
                                    "falls to exp(-1/2)")

@@ -7,8 +7,8 @@
 namespace aom::registration {
 namespace {
 
-// 8 points per leaf: with 4 and 16 the 1-NN query was 12 % and 9 % slower on
-// the milk-box clouds (the leaf scan is cheap, the descent is not).
+// 8 points per leaf: 1-NN 0.25 us/query on the 4 mm milk-box level, 0.28 us
+// with 4 (a deeper descent), 0.25 us with 16.
 constexpr std::int32_t kLeafSize = 8;
 constexpr int kStackSize = 64;  // deeper than any tree of < 2^60 points
 

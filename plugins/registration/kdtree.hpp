@@ -2,14 +2,16 @@
 // A small static 3-D kd-tree for the nearest-neighbour queries of ICP: one
 // nearest point within a radius, and the k nearest points.
 //
-// Why not pcl::KdTreeFLANN: on the milk-box clouds of this project (one core,
-// Release, 4 500 target points, 3 000 queries near the surface, measured
-// with a throwaway program against PCL 1.13's KdTreeFLANN):
-//   MEASURE
-// FLANN's per-query cost is dominated by its result containers and the
-// wrapper's std::vector resizes; here points sit in leaf order in one array
-// and queries allocate nothing. It also keeps PCL out of this translation
-// unit, which compiles in MEASURE.
+// Why not pcl::KdTreeFLANN: measured on a milk-box frame of the push loop
+// (one core, -O2, the 7 107 points of its 4 mm voxel level, 2 000 queries
+// 1.3 mm off the surface, throwaway program against PCL 1.13):
+//   1-NN within 1 cm   own 0.26 us/query   KdTreeFLANN 2.9 us/query (11x)
+//   10-NN              own 1.3 us/query    KdTreeFLANN 3.8 us/query (2.9x)
+//   build              own 0.93 ms         KdTreeFLANN 0.65 ms
+// ICP makes ~30 000 1-NN queries per alignment, so the query cost is what
+// counts. FLANN's is dominated by its result containers and the wrapper's
+// std::vector resizes; here points sit in leaf order in one array and
+// queries allocate nothing. It also keeps PCL out of these translation units.
 #include <cstdint>
 #include <vector>
 

@@ -362,6 +362,7 @@ void compareFeatures(const std::vector<TruthFrame>& frames) {
 
 struct FramePipeline {
   std::vector<double> cpu_ms, wall_ms, rotation_deg;
+  std::vector<double> segment_ms, features_ms, icp_ms;  // CPU time of each stage
   std::string segmentation;
 };
 
@@ -389,19 +390,22 @@ FramePipeline perFrame(std::vector<TruthFrame> frames) {
   segment(frames[0]);
   for (std::size_t i = 1; i < frames.size(); ++i) {
     TruthFrame &previous = frames[i - 1], &current = frames[i];
-    Pose3 T = Pose3::Identity();
-    const Timing t = timeIt([&] {
-      segment(current);
-      Pose3 guess = Pose3::Identity();
-      if (orb != nullptr) {
-        const InitialGuess g = orb->estimate(previous.frame, previous.mask, current.frame, current.mask);
-        if (!g.fallback) guess = g.T_previous_current;
-      }
+    Pose3 T = Pose3::Identity(), guess = Pose3::Identity();
+    const Timing s = timeIt([&] { segment(current); });
+    const Timing f = timeIt([&] {
+      if (orb == nullptr) return;
+      const InitialGuess g = orb->estimate(previous.frame, previous.mask, current.frame, current.mask);
+      if (!g.fallback) guess = g.T_previous_current;
+    });
+    const Timing r = timeIt([&] {
       if (!current.object_W.empty() && !previous.object_W.empty())
         T = icp->align(current.object_W, previous.object_W, guess).T_target_source;
     });
-    out.cpu_ms.push_back(t.cpu_ms);
-    out.wall_ms.push_back(t.wall_ms);
+    out.segment_ms.push_back(s.cpu_ms);
+    out.features_ms.push_back(f.cpu_ms);
+    out.icp_ms.push_back(r.cpu_ms);
+    out.cpu_ms.push_back(s.cpu_ms + f.cpu_ms + r.cpu_ms);
+    out.wall_ms.push_back(s.wall_ms + f.wall_ms + r.wall_ms);
     out.rotation_deg.push_back(test::rotationErrorDeg(T, previous.T_W_O * current.T_W_O.inverse()));
   }
   return out;
@@ -427,8 +431,10 @@ int main() {
   compareFeatures(frames);
   const FramePipeline pipeline = perFrame(frames);
   std::printf("\n== one frame of perception (segment + ORB + ICP), %zu frames: cpu %.2f ms, wall %.2f ms median; "
-              "rotation error %.3f deg median\n   segmentation: %s\n",
+              "rotation error %.3f deg median\n   cpu medians: segment %.2f ms, ORB %.2f ms, ICP from the ORB guess "
+              "%.2f ms\n   segmentation: %s\n",
               pipeline.cpu_ms.size(), median(pipeline.cpu_ms), median(pipeline.wall_ms), median(pipeline.rotation_deg),
+              median(pipeline.segment_ms), median(pipeline.features_ms), median(pipeline.icp_ms),
               pipeline.segmentation.c_str());
 
   const MethodFigures& ours = methods[0];

@@ -192,42 +192,6 @@ TEST(IcpColorPointToPlane, RotationLoopFromAGuessFiveDegreesOffIsWithinHalfADegr
   EXPECT_LE(e.not_converged, 2);
 }
 
-TEST(IcpScratch, PerPair) {
-  RegistrationHost host(configFor(std::getenv("ICP_PLUGIN") ? std::getenv("ICP_PLUGIN") : "icp_color_point_to_plane", std::getenv("ICP_EXTRA") ? std::getenv("ICP_EXTRA") : ""));
-  const auto& frames = loopFrames();
-  for (std::size_t i = 0; i + 1 < frames.size(); ++i) {
-    const Pose3 truth = trueMotion(frames[i], frames[i + 1]);
-    const auto t0 = std::chrono::steady_clock::now();
-    const RegistrationResult r = host.registration().align(frames[i + 1].object_W, frames[i].object_W, Pose3::Identity());
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("pair %2zu: true rot %.1f deg tr %.1f mm | err %.3f deg %.2f mm fit %.3f rmse %.2f it %d conv %d n %zu/%zu ms %.2f\n", i,
-                rotationErrorDeg(Pose3::Identity(), truth), 1000 * translationError(Pose3::Identity(), truth),
-                rotationErrorDeg(r.T_target_source, truth), 1000 * translationError(r.T_target_source, truth), r.fitness,
-                1000 * r.inlier_rmse, r.iterations, int(r.converged), frames[i + 1].object_W.size(), frames[i].object_W.size(), ms);
-  }
-}
-
-TEST(IcpScratch, Dump) {
-  const PointCloud& c = loopFrames()[0].object_W;
-  FILE* f = std::fopen("/tmp/regmicro/object.ply", "w");
-  std::fprintf(f, "ply\nformat ascii 1.0\nelement vertex %zu\nproperty float x\nend_header\n", c.size());
-  for (std::size_t i = 0; i < c.size(); ++i) std::fprintf(f, "%f %f %f %d %d %d\n", c.xyz[i].x(), c.xyz[i].y(), c.xyz[i].z(), c.rgb[i].r, c.rgb[i].g, c.rgb[i].b);
-  std::fclose(f);
-}
-
-TEST(IcpScratch, Profile) {
-  RegistrationHost host(configFor("icp_color_point_to_plane", std::getenv("ICP_EXTRA") ? std::getenv("ICP_EXTRA") : ""));
-  const auto& frames = loopFrames();
-  timespec a, b;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &a);
-  int n = 0;
-  for (int rep = 0; rep < 4; ++rep)
-    for (std::size_t i = 0; i + 1 < frames.size(); ++i, ++n)
-      host.registration().align(frames[i + 1].object_W, frames[i].object_W, Pose3::Identity());
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &b);
-  std::printf("cpu ms per align %.2f\n", ((b.tv_sec - a.tv_sec) * 1e3 + (b.tv_nsec - a.tv_nsec) * 1e-6) / n);
-}
-
 TEST(IcpColorPointToPlane, LevelListsOfDifferentLengthsAreRefusedByName) {
   try {
     RegistrationHost host(configFor("icp_color_point_to_plane", "voxel_sizes: [0.01, 0.005], max_iterations: [10]"));

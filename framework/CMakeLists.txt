@@ -24,6 +24,7 @@ target_link_libraries(aom_framework PUBLIC aom::sdk yaml-cpp spdlog::spdlog ${CM
 set_target_properties(aom_framework PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_subdirectory(perception)
+add_subdirectory(planning)
 
 # The embedded default config: `aom run` without a file runs configs/default.yaml.
 set(AOM_DEFAULT_CONFIG_FILE ${PROJECT_SOURCE_DIR}/configs/default.yaml)

@@ -49,13 +49,21 @@ TEST_P(PushPlannerConformance, PushesAPointOnTheObjectAlongTheTable) {
 
 INSTANTIATE_TEST_SUITE_P(Found, PushPlannerConformance, ::testing::ValuesIn(pluginsOfKind("push_planner")), nameOf);
 
+// Grasp evaluators take (model, obb, side); stability checkers also the centre of mass.
+Feasibility evaluateSide(GraspEvaluator& grasp, const ReferenceScene& scene, ObbSide side) {
+  return grasp.evaluate(scene.object_W, scene.obb, side);
+}
+Feasibility evaluateSide(StabilityChecker& stability, const ReferenceScene& scene, ObbSide side) {
+  return stability.evaluate(scene.object_W, scene.obb, side, scene.obb.T_W_B.translation());
+}
+
 template <class Kind>
 void checkAllSidesScoredDeterministically(Kind& kind) {
   const ReferenceScene& scene = referenceScene();
   for (int i = 0; i < 6; ++i) {
     const auto side = static_cast<ObbSide>(i);
-    const Feasibility first = kind.evaluate(scene.object_W, scene.obb, side);
-    const Feasibility second = kind.evaluate(scene.object_W, scene.obb, side);
+    const Feasibility first = evaluateSide(kind, scene, side);
+    const Feasibility second = evaluateSide(kind, scene, side);
     EXPECT_EQ(first.feasible, second.feasible) << toString(side);
     EXPECT_EQ(first.score, second.score) << toString(side);
     EXPECT_TRUE(first.feasible || !first.reason.empty()) << toString(side) << ": say why not";
@@ -81,7 +89,7 @@ TEST_P(StabilityCheckerConformance, ScoresEverySideDeterministicallyAndExplainsR
 TEST_P(StabilityCheckerConformance, ABoxStandsOnItsLargestFace) {
   Host host(GetParam());
   const ReferenceScene& scene = referenceScene();
-  EXPECT_TRUE(host.get<StabilityChecker>().evaluate(scene.object_W, scene.obb, ObbSide::NegZ).feasible);
+  EXPECT_TRUE(evaluateSide(host.get<StabilityChecker>(), scene, ObbSide::NegZ).feasible);
 }
 
 INSTANTIATE_TEST_SUITE_P(Found, StabilityCheckerConformance, ::testing::ValuesIn(pluginsOfKind("stability_checker")),

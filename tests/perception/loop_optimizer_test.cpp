@@ -25,6 +25,7 @@
 
 #include "aom/core/config.hpp"
 #include "aom/core/instances.hpp"
+#include "aom/perception/quality.hpp"
 #include "perception_support.hpp"
 
 namespace aom::test {
@@ -588,6 +589,37 @@ TEST_P(SimulatedLoopClosure, TheMilkBoxPushedRoundClosesItsLoop) {
   // the synthetic ring): virtual_mate closes the loop but tilts mid-loop frames
   // by up to ~2.2 deg, because every mate lies on the camera-facing sides.
   expectClosedLoop(o, GetParam() == "virtual_mate" ? NearTruth{3.0, 0.008} : NearTruth{});
+}
+
+// The method's Fig. 6: per point of the merged loop, the mean distance to its
+// K = 100 nearest neighbours. Misregistered frames leave doubled surfaces a
+// few millimetres apart, so neighbourhoods spread; a closed loop puts every
+// frame's points back on one surface and the histogram moves to smaller values.
+// Measured on the merged points, not on a voxel-fused model: fusion keeps one
+// point per voxel, so a thickened shell fuses into more voxels per area and
+// the figure moves the other way (5.24 mm before, 5.49 after, 5.55 at truth
+// for 2 mm voxels on this loop).
+TEST_P(SimulatedLoopClosure, TheMeanDistanceHistogramMovesToSmallerValues) {
+  const SimulatedLoop& s = simulatedLoop();
+  const Outcome o = optimise(configOf(GetParam()), s.loop, GetParam() + ", simulated loop (histogram)");
+  const auto merged = [&](const std::vector<Pose3>& poses) {
+    PointCloud all;
+    for (std::size_t i = 0; i < poses.size(); ++i)
+      for (std::size_t k = i % 4; k < s.loop.clouds[i].size(); k += 4)  // a quarter of each frame, for speed
+        all.xyz.push_back((poses[i] * s.loop.clouds[i].xyz[k].cast<double>()).cast<float>());
+    return all;
+  };
+  const auto meanDistanceHistogram = [&](const PointCloud& cloud) {
+    return perception::histogram(perception::computeQuality(cloud, 100, 0.003).mean_knn_distance, 0.0, 0.02, 40);
+  };
+  const perception::Histogram before = meanDistanceHistogram(merged(s.loop.graph.initial_poses));
+  const perception::Histogram after = meanDistanceHistogram(merged(o.solution.poses));
+  const perception::Histogram truth = meanDistanceHistogram(merged(s.loop.truth));
+  std::cout << GetParam() << ": mean of the K = 100 mean distances " << before.mean() * 1e3 << " mm before, "
+            << after.mean() * 1e3 << " mm after, " << truth.mean() * 1e3 << " mm at the true poses\n";
+  EXPECT_LT(after.mean(), before.mean());
+  // Most of the way from the drifted chain to the truth.
+  EXPECT_LT(after.mean() - truth.mean(), 0.5 * (before.mean() - truth.mean()));
 }
 
 INSTANTIATE_TEST_SUITE_P(Both, SimulatedLoopClosure, ::testing::Values("virtual_mate", "pose_graph"),

@@ -16,6 +16,7 @@ struct TaskFactors {
   std::int64_t new_surface_voxels = 0;    ///< distinct ocplane voxels the simulated views see
   std::int64_t occupied_voxels_total = 0; ///< occupied voxels in the map
   std::int64_t ocplane_voxels_total = 0;  ///< ocplane voxels in the map
+  double quality = 1.0;                   ///< registration quality of the model so far, in [0, 1]
   Feasibility grasp;                      ///< through the approach side
   Feasibility stability;                  ///< on the new support side
   Feasibility pushability;                ///< can the object be turned on the new support

@@ -1,0 +1,102 @@
+#pragma once
+// The 17 candidate support changes of the method, each scored from simulated
+// views of the voxel map (overlap and new surface) and the feasibility
+// plugins (grasp through S1, stability on S2), pushability on the new support
+// and the arm's path cost; and when to stop.
+#include <string>
+#include <vector>
+
+#include <aom/arm.hpp>
+#include <aom/grasp_evaluator.hpp>
+#include <aom/stability_checker.hpp>
+#include <aom/task_scorer.hpp>
+
+#include "aom/planning/voxel_map.hpp"
+
+namespace aom::planning {
+
+/// +X-X, +X+Z, -X+X, -X+Z, +Y-Y, +Y+Z, -Y+Y, -Y+Z, +Z+X, +Z-X, +Z+Y, +Z-Y,
+/// +X+X, -X-X, +Y+Y, -Y-Y, +Z+Z: the method's order.
+const std::vector<SupportTask>& candidateTasks();
+
+/// Horizontal box axis (0 = x, 1 = y) the gripper closes along for a task:
+/// not the approach axis and not the support axis; the narrower when both
+/// x and y qualify. The object turns about it. -1 when none qualifies.
+int closingAxis(const SupportTask& task, const Eigen::Vector3d& extents);
+
+/// Rotation of the box frame by the support change: about the closing axis,
+/// by the angle that turns S2's outward normal to -z (a half turn for +Z+Z).
+/// Identity when the task has no closing axis.
+Eigen::Matrix3d supportChangeRotation(const SupportTask& task, const Eigen::Vector3d& extents);
+
+struct CandidateSettings {
+  /// Virtual cameras per simulated loop: one per expected push step.
+  double expected_push_deg = 15.0;
+  /// Ray spacing at the object in voxels (1 = one ray per voxel).
+  double rays_per_voxel = 1.0;
+  /// Pushability: the narrower side of the footprint on the new support, m.
+  double min_push_width = 0.04;
+};
+
+/// Everything the candidates are evaluated from. The real camera's pose
+/// gives the distance and elevation of the virtual cameras.
+struct PlanningScene {
+  const PointCloud* model_W = nullptr;  ///< the model so far, table frame
+  Obb obb;                              ///< its upright OBB
+  const VoxelMap* map = nullptr;        ///< labelled (labelOcplane done)
+  Pose3 T_W_camera = Pose3::Identity();
+  Intrinsics intrinsics;
+  double quality = 1.0;                 ///< registration quality of the model so far, [0, 1]
+};
+
+/// The plugins that judge a candidate. `motion` may be null (no cost model:
+/// every change counts as reachable at cost 0).
+struct PlanningPlugins {
+  GraspEvaluator* grasp = nullptr;
+  StabilityChecker* stability = nullptr;
+  TaskScorer* scorer = nullptr;
+  const MotionCostModel* motion = nullptr;
+};
+
+struct CandidateEvaluation {
+  TaskFactors factors;
+  double theta = 0.0;
+  ViewHits hits;
+  int views = 0;
+};
+
+/// Every candidate with its factors and Θ, in candidateTasks() order.
+/// Throws InvalidInputError when the scene or a plugin is missing.
+std::vector<CandidateEvaluation> evaluateCandidates(const PlanningScene& scene, const PlanningPlugins& plugins,
+                                                    const CandidateSettings& settings = {});
+
+/// Index of the largest Θ (the first of equals); -1 when every Θ is 0.
+int bestCandidate(const std::vector<CandidateEvaluation>& candidates);
+
+/// The virtual cameras of one candidate, in the grid frame, and the table
+/// plane after the change (for castViews' clip plane).
+struct SimulatedLoop {
+  std::vector<VirtualView> views;
+  Eigen::Vector4d table_plane_G = Eigen::Vector4d::Zero();
+};
+SimulatedLoop simulatedLoop(const PlanningScene& scene, const SupportTask& task, const CandidateSettings& settings);
+
+struct TerminationSettings {
+  std::int64_t min_ocplane_voxels = 30;  ///< stop when fewer unseen-surface voxels remain
+  int max_loops = 6;                     ///< rotation loops, the first included
+};
+
+struct TerminationDecision {
+  bool stop = false;
+  std::string reason;
+};
+
+/// Stop when every Θ is 0, when the ocplane voxels fall below the threshold,
+/// or when `loops_done` reached the limit; the reason says which.
+TerminationDecision decideTermination(const std::vector<CandidateEvaluation>& candidates, const VoxelCounts& counts,
+                                      int loops_done, const TerminationSettings& settings = {});
+
+/// One row per candidate: task, each factor, Θ (the run's tasks.csv).
+void writeTasksCsv(const std::string& path, const std::vector<CandidateEvaluation>& candidates);
+
+}  // namespace aom::planning

@@ -1,4 +1,10 @@
 cmake_minimum_required(VERSION 3.20)
+# An in-source build would overwrite the top-level Makefile (`make run`, `make test`).
+if(CMAKE_SOURCE_DIR STREQUAL CMAKE_BINARY_DIR)
+  message(FATAL_ERROR "aom does not build in its source folder (it would overwrite the Makefile): "
+                      "use `make build`, or `cmake -S . -B build`. Remove the CMakeCache.txt and CMakeFiles/ "
+                      "this attempt left here.")
+endif()
 # C is enabled because PCL's VTK dependency asks for MPI::MPI_C at generate time.
 project(aom VERSION 0.1.0 DESCRIPTION "Automatic object modelling: perception + manipulation" LANGUAGES C CXX)
 

@@ -13,7 +13,8 @@ add_library(aom_framework STATIC
   core/src/plugin_registry.cpp
   core/src/instances.cpp
   core/src/run_log.cpp
-  core/src/run_directory.cpp)
+  core/src/run_directory.cpp
+  core/src/pipeline_settings.cpp)
 add_library(aom::framework ALIAS aom_framework)
 target_include_directories(aom_framework PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core/include)
 # BOOST_DLL_USE_STD_FS: Boost.DLL header-only on std::filesystem.
@@ -25,6 +26,10 @@ set_target_properties(aom_framework PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_subdirectory(perception)
 add_subdirectory(planning)
+add_subdirectory(evaluation)
+if(TARGET aom_planning AND TARGET aom_evaluation AND TARGET aom_perception)
+  add_subdirectory(pipeline)
+endif()
 
 # The embedded default config: `aom run` without a file runs configs/default.yaml.
 set(AOM_DEFAULT_CONFIG_FILE ${PROJECT_SOURCE_DIR}/configs/default.yaml)
@@ -36,7 +41,8 @@ add_executable(aom
   app/main.cpp
   app/commands.cpp
   app/sim_preview.cpp
+  app/modelling_run.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_config.cpp)
 target_include_directories(aom PRIVATE app)
-target_link_libraries(aom PRIVATE aom::framework CLI11::CLI11 opencv_core opencv_imgproc opencv_imgcodecs)
+target_link_libraries(aom PRIVATE aom::framework aom_pipeline aom_evaluation CLI11::CLI11 opencv_core opencv_imgproc opencv_imgcodecs)
 install(TARGETS aom RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT host)

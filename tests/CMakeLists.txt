@@ -126,3 +126,16 @@ if(TARGET aom_sim_core AND TARGET aom_planning)
     endforeach()
   endif()
 endif()
+
+# Evaluation: surface metrics, pose errors and PLY against analytic answers,
+# and the mesher plugins on analytic shapes.
+if(TARGET aom_evaluation)
+  aom_test(aom_evaluation_tests SOURCES
+    evaluation/metrics_test.cpp
+    evaluation/mesher_test.cpp)
+  target_link_libraries(aom_evaluation_tests PRIVATE aom_evaluation)
+  target_include_directories(aom_evaluation_tests PRIVATE support)
+  if(TARGET aom_meshers)
+    add_dependencies(aom_evaluation_tests aom_meshers)
+  endif()
+endif()

@@ -1,4 +1,5 @@
 #include "commands.hpp"
+#include "modelling_run.hpp"
 
 #include <algorithm>
 #include <iomanip>
@@ -10,6 +11,7 @@
 #include "aom/core/config.hpp"
 #include "aom/core/instances.hpp"
 #include "aom/core/param_check.hpp"
+#include "aom/core/pipeline_settings.hpp"
 #include "aom/core/run_directory.hpp"
 #include "aom/core/run_log.hpp"
 
@@ -91,7 +93,8 @@ int validateCommand(const ConfigOptions& options) {
   return kExitOk;
 }
 
-int runCommand(const ConfigOptions& options, const std::optional<std::string>& out, const std::string& command_line) {
+int runCommand(const ConfigOptions& options, const std::optional<std::string>& out, const std::string& command_line,
+               bool dry_run) {
   core::PluginRegistry registry;
   core::ResolvedConfig config;
   if (!resolveOrReport(options, registry, config)) return kExitInvalid;
@@ -109,8 +112,13 @@ int runCommand(const ConfigOptions& options, const std::optional<std::string>& o
     std::ostringstream table;
     printTable(rows, table);
     log.info("constructed and configured " + std::to_string(config.instances.size()) + " instances:\n" + table.str());
-    log.warn("the modelling pipeline (capture, registration, planning, support changes) is not implemented yet; "
-             "this run stops after configuring every instance. See README.md, 'Status'.");
+    if (dry_run) {
+      log.info("dry run: every instance constructed and configured; no modelling. Run folder: " + directory.string());
+      return kExitOk;
+    }
+    const int code = runModelling(config, instances, log, directory.string());
+    log.info("run folder: " + directory.string());
+    return code;
   } catch (const core::InstanceError& e) {
     const core::Problem problem{e.location(), e.id(), e.what()};
     log.error(problem.format());
@@ -118,6 +126,19 @@ int runCommand(const ConfigOptions& options, const std::optional<std::string>& o
   }
   log.info("run folder: " + directory.string());
   return kExitOk;
+}
+
+void printSchema(const ParamSchema& schema) {
+  if (schema.specs().empty()) {
+    std::cout << "no parameters\n";
+    return;
+  }
+  std::vector<std::vector<std::string>> rows{{"KEY", "TYPE", "DEFAULT", "UNIT", "RANGE", "DESCRIPTION"}};
+  for (const auto& spec : schema.specs())
+    rows.push_back({spec.key, toString(spec.type), spec.default_value ? shownDefault(*spec.default_value) : "(required)",
+                    spec.unit.empty() ? "-" : spec.unit, core::describeRule(spec).empty() ? "-" : core::describeRule(spec),
+                    spec.description});
+  printTable(rows, std::cout);
 }
 
 int pluginsCommand(const std::string& name, const std::vector<std::string>& plugin_paths) {
@@ -144,6 +165,11 @@ int pluginsCommand(const std::string& name, const std::vector<std::string>& plug
     return kExitOk;
   }
 
+  if (name == "pipeline") {
+    std::cout << "pipeline (the `pipeline:` section of a config: settings of the modelling loops)\n\n";
+    printSchema(core::pipelineSchema());
+    return kExitOk;
+  }
   const auto found = registry.findAll(name);
   if (found.empty()) {
     std::cerr << "aom plugins: no plugin named '" << name << "'" << core::didYouMean(name, registry.names())
@@ -158,16 +184,7 @@ int pluginsCommand(const std::string& name, const std::vector<std::string>& plug
   for (std::size_t i = 1; i < found.size(); ++i)
     std::cout << "  also exported by: " << found[i]->library.string() << " (ambiguous: configs naming it are refused)\n";
   std::cout << "\n";
-  if (entry.schema.specs().empty()) {
-    std::cout << "no parameters\n";
-    return kExitOk;
-  }
-  std::vector<std::vector<std::string>> rows{{"KEY", "TYPE", "DEFAULT", "UNIT", "RANGE", "DESCRIPTION"}};
-  for (const auto& spec : entry.schema.specs())
-    rows.push_back({spec.key, toString(spec.type), spec.default_value ? shownDefault(*spec.default_value) : "(required)",
-                    spec.unit.empty() ? "-" : spec.unit, core::describeRule(spec).empty() ? "-" : core::describeRule(spec),
-                    spec.description});
-  printTable(rows, std::cout);
+  printSchema(entry.schema);
   return kExitOk;
 }
 

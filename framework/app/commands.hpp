@@ -19,7 +19,9 @@ struct ConfigOptions {
   std::vector<std::string> plugin_paths; ///< --plugin-path
 };
 
-int runCommand(const ConfigOptions& options, const std::optional<std::string>& out, const std::string& command_line);
+/// `dry_run`: stop after constructing and configuring every instance.
+int runCommand(const ConfigOptions& options, const std::optional<std::string>& out, const std::string& command_line,
+               bool dry_run = false);
 int validateCommand(const ConfigOptions& options);
 /// Settles the world and writes what the camera sees, then again after each of `pushes` pushes.
 int simPreviewCommand(const ConfigOptions& options, const std::string& out, int pushes);

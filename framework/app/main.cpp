@@ -34,6 +34,9 @@ int main(int argc, char** argv) {
   addConfigOptions(*run, run_options, false);
   run->add_option("--out", out, "run folder (default: RUN_ROOT/NAME-TIMESTAMP)");
   auto* seed_option = run->add_option("--seed", seed, "random seed (overrides the config's seed)");
+  bool dry_run = false;
+  run->add_flag("--dry-run", dry_run,
+                "construct and configure every instance and write the run folder, then stop before modelling");
 
   aom::app::ConfigOptions validate_options;
   auto* validate = app.add_subcommand("validate", "check a config without constructing anything");
@@ -69,7 +72,8 @@ int main(int argc, char** argv) {
   try {
     if (*run) {
       if (*seed_option) run_options.seed = seed;
-      return aom::app::runCommand(run_options, out.empty() ? std::nullopt : std::optional<std::string>(out), command_line);
+      return aom::app::runCommand(run_options, out.empty() ? std::nullopt : std::optional<std::string>(out), command_line,
+                                  dry_run);
     }
     if (*validate) return aom::app::validateCommand(validate_options);
     if (*preview) return aom::app::simPreviewCommand(preview_options, preview_out, preview_pushes);

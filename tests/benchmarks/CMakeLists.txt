@@ -31,3 +31,18 @@ if(TARGET aom_sim_core AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/perception_bench.c
     endif()
   endforeach()
 endif()
+
+# aom-bench-planning: the five-state voxel map against OctoMap on the same
+# rays, and castViews for the candidate support changes at 3 and 1.5 mm.
+if(TARGET aom_planning)
+  find_package(octomap REQUIRED)
+  add_executable(aom-bench-planning planning_bench.cpp)
+  target_include_directories(aom-bench-planning PRIVATE ${OCTOMAP_INCLUDE_DIRS} ${PROJECT_SOURCE_DIR}/tests/support)
+  target_compile_definitions(aom-bench-planning PRIVATE AOM_PLUGIN_DIR="${AOM_PLUGIN_OUTPUT_DIRECTORY}")
+  target_link_libraries(aom-bench-planning PRIVATE aom_planning aom::framework ${OCTOMAP_LIBRARIES})
+  foreach(plugin_target aom_feasibility aom_task_scorers)
+    if(TARGET ${plugin_target})
+      add_dependencies(aom-bench-planning ${plugin_target})
+    endif()
+  endforeach()
+endif()

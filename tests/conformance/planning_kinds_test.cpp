@@ -100,7 +100,7 @@ class TaskScorerConformance : public ::testing::TestWithParam<std::string> {};
 TaskFactors goodFactors() {
   TaskFactors f;
   f.task = {ObbSide::PosZ, ObbSide::PosZ};
-  f.overlap_voxels = 800;
+  f.overlap_voxels = 2400;  // two thirds of what the views see is known: registrable
   f.new_surface_voxels = 1200;
   f.occupied_voxels_total = 5000;
   f.ocplane_voxels_total = 3000;

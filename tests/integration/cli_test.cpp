@@ -45,17 +45,16 @@ TEST(Cli, PluginsWithAnUnknownNameSuggestsAndExitsTwo) {
   EXPECT_NE(result.err.find("no plugin named 'fixture_camra'; did you mean 'fixture_camera'?"), std::string::npos);
 }
 
-TEST(Cli, RunOfTheEmbeddedDefaultConfiguresEveryInstanceAndWritesTheRunFolder) {
+TEST(Cli, ADryRunOfTheEmbeddedDefaultConfiguresEveryInstanceAndWritesTheRunFolder) {
   aom::test::TempFolder folder("run_default");
   const fs::path out = folder.path() / "run";
-  const auto result = runAom("run --out " + out.string());
+  const auto result = runAom("run --dry-run --out " + out.string());
   ASSERT_EQ(result.exit_code, 0) << result.err;
   for (const char* file : {"config.yaml", "versions.yaml", "command.txt", "aom.log"})
     EXPECT_TRUE(fs::exists(out / file)) << file;
   const std::string log = aom::test::readFile(out / "aom.log");
   EXPECT_NE(log.find("constructed and configured 12 instances"), std::string::npos);
-  EXPECT_NE(log.find("the modelling pipeline"), std::string::npos);
-  EXPECT_NE(log.find("is not implemented yet"), std::string::npos);
+  EXPECT_NE(log.find("dry run: every instance constructed and configured"), std::string::npos);
   const std::string versions = aom::test::readFile(out / "versions.yaml");
   EXPECT_NE(versions.find("plugin: sim_kinect_v1"), std::string::npos);
   EXPECT_NE(versions.find("libaom_sim.so"), std::string::npos);
@@ -66,9 +65,9 @@ TEST(Cli, RunOfTheEmbeddedDefaultConfiguresEveryInstanceAndWritesTheRunFolder) {
 
 TEST(Cli, RunIsDeterministicAndSeedOverridesTheConfig) {
   aom::test::TempFolder folder("run_seed");
-  ASSERT_EQ(runAom("run configs/default.yaml --out " + (folder.path() / "a").string()).exit_code, 0);
-  ASSERT_EQ(runAom("run configs/default.yaml --out " + (folder.path() / "b").string()).exit_code, 0);
-  ASSERT_EQ(runAom("run configs/default.yaml --seed 42 --out " + (folder.path() / "c").string()).exit_code, 0);
+  ASSERT_EQ(runAom("run --dry-run configs/default.yaml --out " + (folder.path() / "a").string()).exit_code, 0);
+  ASSERT_EQ(runAom("run --dry-run configs/default.yaml --out " + (folder.path() / "b").string()).exit_code, 0);
+  ASSERT_EQ(runAom("run --dry-run configs/default.yaml --seed 42 --out " + (folder.path() / "c").string()).exit_code, 0);
   const auto a = aom::test::readFile(folder.path() / "a" / "config.yaml");
   EXPECT_EQ(a, aom::test::readFile(folder.path() / "b" / "config.yaml"));
   EXPECT_NE(aom::test::readFile(folder.path() / "c" / "config.yaml").find("seed: 42"), std::string::npos);
@@ -77,7 +76,7 @@ TEST(Cli, RunIsDeterministicAndSeedOverridesTheConfig) {
 TEST(Cli, RunRefusesANonEmptyOutputFolder) {
   aom::test::TempFolder folder("run_exists");
   std::ofstream(folder.path() / "keep.txt") << "data";
-  const auto result = runAom("run --out " + folder.path().string());
+  const auto result = runAom("run --dry-run --out " + folder.path().string());
   EXPECT_EQ(result.exit_code, 1);
   EXPECT_NE(result.err.find("exists and is not empty; choose another --out or remove it"), std::string::npos);
 }

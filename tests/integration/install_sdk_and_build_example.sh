@@ -44,7 +44,7 @@ AOM_PLUGIN_PATH="$plugin_dir" "$prefix/bin/aom" plugins logging_arm | grep -qE "
 
 # And a run configures it: the example writes its motion log into the run folder.
 printf 'arm: {plugin: logging_arm, reach: 1.5}\n' > "$work/arm.yaml"
-AOM_PLUGIN_PATH="$plugin_dir" "$prefix/bin/aom" run "$work/arm.yaml" --out "$work/run" 2> "$work/run.log" \
+AOM_PLUGIN_PATH="$plugin_dir" "$prefix/bin/aom" run --dry-run "$work/arm.yaml" --out "$work/run" 2> "$work/run.log" \
   || { cat "$work/run.log"; fail "aom run with the example failed"; }
 [[ "$(head -n1 "$work/run/arm_motions.csv")" == "action,x,y,z,dx,dy,dz,distance_m,task" ]] || fail "no motion log written"
 echo "out-of-tree example built against $prefix and loaded from $plugin_dir"

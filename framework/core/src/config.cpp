@@ -12,12 +12,13 @@
 #include <aom/kinds.hpp>
 
 #include "aom/core/param_check.hpp"
+#include "aom/core/pipeline_settings.hpp"
 
 namespace aom::core {
 namespace fs = std::filesystem;
 
 const std::vector<std::string>& reservedTopLevelKeys() {
-  static const std::vector<std::string> keys{"extends", "plugin_paths", "seed", "run"};
+  static const std::vector<std::string> keys{"extends", "plugin_paths", "seed", "run", "pipeline"};
   return keys;
 }
 
@@ -89,6 +90,7 @@ class Validator {
     if (request_.seed) config_.seed = *request_.seed;
 
     if (const ConfigNode* run = root.find("run")) readRunSection(*run, *root.keyLocation("run"));
+    readPipelineSection(root);
 
     if (const ConfigNode* paths = root.find("plugin_paths")) {
       if (!paths->isSequence()) {
@@ -136,6 +138,19 @@ class Validator {
     }
   }
 
+  void readPipelineSection(const ConfigNode& root) {
+    const ConfigNode* node = root.find("pipeline");
+    if (node != nullptr && !node->isMap()) {
+      problems_.add(*root.keyLocation("pipeline"), "pipeline",
+                    "expected a map of settings like {max_loops: 4}; got " + node->describe() +
+                        " (aom plugins pipeline lists the keys)");
+      return;
+    }
+    const ConfigNode empty = ConfigNode::map(Location{config_.source, 0});
+    readSchemaParams(pipelineSchema(), "pipeline", "the pipeline", Location{config_.source, 0}, node ? *node : empty,
+                     config_.pipeline, nullptr);
+  }
+
   void scanPlugins() {
     std::vector<SearchPath> paths = config_.plugin_paths;
     for (const auto& extra : request_.extra_plugin_paths) paths.push_back({extra, "--plugin-path"});
@@ -159,7 +174,7 @@ class Validator {
     for (const char* kind : kAllKinds) candidates.emplace_back(kind);
     problems_.add(key_location, id,
                   "unknown top-level key" + didYouMean(id, candidates) +
-                      " (top-level keys are extends, plugin_paths, seed, run, and instances: maps with a 'plugin' key)");
+                      " (top-level keys are extends, plugin_paths, seed, run, pipeline, and instances: maps with a 'plugin' key)");
   }
 
   void readInstance(const std::string& id, const Location& key_location, const ConfigNode& node) {
@@ -207,37 +222,44 @@ class Validator {
   }
 
   void readParams(InstanceConfig& instance, const ConfigNode& node) {
-    const ParamSchema& schema = instance.plugin->schema;
+    readSchemaParams(instance.plugin->schema, instance.id, "plugin " + instance.plugin->name, instance.location, node,
+                     instance.params, &instance);
+  }
+
+  /// The keys of `node` typed and checked against `schema` into `out`, then
+  /// the defaults. `instance` receives instance references (null: none allowed).
+  void readSchemaParams(const ParamSchema& schema, const std::string& owner_id, const std::string& owner,
+                        const Location& owner_at, const ConfigNode& node, Params& out, InstanceConfig* instance) {
     std::vector<std::string> keys;
     for (const auto& spec : schema.specs()) keys.push_back(spec.key);
     for (std::size_t i = 0; i < node.entryCount(); ++i) {
       const std::string& key = node.keyAt(i);
-      if (key == "plugin") continue;
-      const std::string dotted = instance.id + "." + key;
+      if (key == "plugin" && instance != nullptr) continue;
+      const std::string dotted = owner_id + "." + key;
       const ParamSpec* spec = schema.find(key);
       if (spec == nullptr) {
         problems_.add(node.keyLocationAt(i), dotted,
                       "unknown key" + didYouMean(key, keys) +
-                          (keys.empty() ? " (plugin " + instance.plugin->name + " takes no parameters)"
-                                        : " (plugin " + instance.plugin->name + " accepts: " + joined(keys) + ")"));
+                          (keys.empty() ? " (" + owner + " takes no parameters)"
+                                        : " (" + owner + " accepts: " + joined(keys) + ")"));
         continue;
       }
-      readParam(instance, *spec, node.valueAt(i), node.keyLocationAt(i), dotted);
+      readParam(out, instance, *spec, node.valueAt(i), node.keyLocationAt(i), dotted);
     }
     for (const auto& spec : schema.specs()) {
-      if (instance.params.has(spec.key) || node.find(spec.key) != nullptr) continue;
+      if (out.has(spec.key) || node.find(spec.key) != nullptr) continue;
       if (!spec.default_value) {
-        problems_.add(instance.location, instance.id + "." + spec.key,
+        problems_.add(owner_at, owner_id + "." + spec.key,
                       std::string("missing required key (") + toString(spec.type) + ", " + spec.description +
-                          "); add '" + spec.key + ": VALUE' to " + instance.id);
+                          "); add '" + spec.key + ": VALUE' to " + owner_id);
         continue;
       }
-      instance.params.set(spec.key, *spec.default_value);
+      out.set(spec.key, *spec.default_value);
     }
   }
 
-  void readParam(InstanceConfig& instance, const ParamSpec& spec, const ConfigNode& value, const Location& key_at,
-                 const std::string& dotted) {
+  void readParam(Params& out, InstanceConfig* instance, const ParamSpec& spec, const ConfigNode& value,
+                 const Location& key_at, const std::string& dotted) {
     const Location at = value.location().line > 0 || value.location().file.rfind("--set", 0) == 0 ? value.location() : key_at;
     if (problems_.has(at, dotted)) return;  // e.g. a failed ${VAR} expansion: one message is enough
     std::string error;
@@ -262,11 +284,11 @@ class Validator {
         text = resolved.string();
       }
     }
-    if (spec.type == ParamType::Instance && !std::get<std::string>(*typed).empty()) {
-      pending_references_.push_back({instance.id, spec.instance_kind, std::get<std::string>(*typed), at, dotted});
-      instance.references.push_back(std::get<std::string>(*typed));
+    if (spec.type == ParamType::Instance && !std::get<std::string>(*typed).empty() && instance != nullptr) {
+      pending_references_.push_back({instance->id, spec.instance_kind, std::get<std::string>(*typed), at, dotted});
+      instance->references.push_back(std::get<std::string>(*typed));
     }
-    instance.params.set(spec.key, std::move(*typed));
+    out.set(spec.key, std::move(*typed));
   }
 
   void checkReferences() {
@@ -344,10 +366,9 @@ std::string ResolvedConfig::toYaml() const {
   out << YAML::Key << "plugin_paths" << YAML::Value << YAML::BeginSeq;
   for (const auto& path : plugin_paths) out << path.folder.string();
   out << YAML::EndSeq;
-  for (const auto& instance : instances) {
-    out << YAML::Key << instance.id << YAML::Value << YAML::BeginMap;
-    out << YAML::Key << "plugin" << YAML::Value << instance.plugin->name;
-    for (const auto& spec : instance.plugin->schema.specs()) {
+  const auto emitParams = [&](const ParamSchema& schema, const Params& params) {
+    for (const auto& spec : schema.specs()) {
+      if (!params.has(spec.key)) continue;
       out << YAML::Key << spec.key << YAML::Value;
       std::visit(
           [&](const auto& v) {
@@ -357,8 +378,16 @@ std::string ResolvedConfig::toYaml() const {
               out << v;
             else out << YAML::Flow << v;
           },
-          instance.params.values().at(spec.key));
+          params.values().at(spec.key));
     }
+  };
+  out << YAML::Key << "pipeline" << YAML::Value << YAML::BeginMap;
+  emitParams(pipelineSchema(), pipeline);
+  out << YAML::EndMap;
+  for (const auto& instance : instances) {
+    out << YAML::Key << instance.id << YAML::Value << YAML::BeginMap;
+    out << YAML::Key << "plugin" << YAML::Value << instance.plugin->name;
+    emitParams(instance.plugin->schema, instance.params);
     out << YAML::EndMap;
   }
   out << YAML::EndMap;

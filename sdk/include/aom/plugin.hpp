@@ -14,6 +14,7 @@
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <new>
 #include <string>
 #include <type_traits>
 
@@ -23,6 +24,34 @@
 #include "version.hpp"
 
 namespace aom {
+
+namespace detail {
+/// Re-throws the exception in flight as a copy made by the calling code. An
+/// exception a plugin throws is an object of the plugin's library (its vtable
+/// lives there): caught after the last instance of that library is gone, and
+/// the library unloaded with it, it would crash. The copy keeps the aom type
+/// and the message; other std exceptions become aom::Error with their text.
+[[noreturn]] inline void rethrowAsCallersCopy() {
+  try {
+    throw;
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    throw ConfigError(e.key(), e.key().empty() ? what : what.substr(e.key().size() + 2));
+  } catch (const InvalidInputError& e) {
+    throw InvalidInputError(e.what());
+  } catch (const DeviceError& e) {
+    throw DeviceError(e.what());
+  } catch (const PluginLoadError& e) {
+    throw PluginLoadError(e.what());
+  } catch (const Error& e) {
+    throw Error(e.what());
+  } catch (const std::bad_alloc&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw Error(e.what());
+  }
+}
+}  // namespace detail
 
 class Plugin {
  public:
@@ -51,8 +80,11 @@ class Plugin {
   /// Read parameters, check rules that span several keys, acquire resources.
   virtual void onConfigure(const Params& params, Context& context) { (void)params, (void)context; }
 
+  // No call to kind() here: every kind's public methods inline this, and GCC 12
+  // (-O3, IPA-CP clones) then references the inline final kind() of a kind
+  // whose vtable the calling file never emits, an undefined symbol at link time.
   Context& context() const {
-    if (context_ == nullptr) throw Error(std::string(kind()) + " plugin used before configure()");
+    if (context_ == nullptr) throw Error("a plugin was used before configure(); the host configures every instance first");
     return *context_;
   }
   Logger& log() const { return context().logger(); }
@@ -71,7 +103,11 @@ class Plugin {
         self->context().recordTiming(operation, elapsed.count());
       }
     } stopwatch{this, operation};
-    return body();
+    try {
+      return body();
+    } catch (...) {
+      detail::rethrowAsCallersCopy();
+    }
   }
 
  private:

@@ -31,6 +31,7 @@ struct ResolvedConfig {
   std::string run_root = "runs";        ///< folder that holds run folders
   std::vector<SearchPath> plugin_paths; ///< as searched, config paths first
   std::vector<InstanceConfig> instances;  ///< in construction order (referenced first)
+  Params pipeline;                        ///< the `pipeline:` section, defaults filled in (pipelineSchema())
 
   const InstanceConfig* find(const std::string& id) const;
   /// The resolved config as YAML: every parameter of every instance with its effective value.

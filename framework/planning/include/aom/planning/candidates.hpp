@@ -3,6 +3,7 @@
 // views of the voxel map (overlap and new surface) and the feasibility
 // plugins (grasp through S1, stability on S2), pushability on the new support
 // and the arm's path cost; and when to stop.
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -96,7 +97,8 @@ struct TerminationDecision {
 TerminationDecision decideTermination(const std::vector<CandidateEvaluation>& candidates, const VoxelCounts& counts,
                                       int loops_done, const TerminationSettings& settings = {});
 
-/// One row per candidate: task, each factor, Θ (the run's tasks.csv).
-void writeTasksCsv(const std::string& path, const std::vector<CandidateEvaluation>& candidates);
+/// The run's tasks.csv: one row per candidate of every loop with each factor and Θ.
+void writeTasksCsvHeader(std::ostream& out);
+void writeTasksCsvRows(std::ostream& out, int loop, const std::vector<CandidateEvaluation>& candidates);
 
 }  // namespace aom::planning

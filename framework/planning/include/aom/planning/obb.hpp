@@ -19,8 +19,13 @@ struct ObbOptions {
 
 /// The box of `model_W` (table frame, z up). Axes: z up for "upright"; x is
 /// the shorter footprint side, pointing to +x of W within ±90°, y = z × x.
+/// "full_3d" follows the same rules as far as they go: z is the box axis
+/// nearest W z (pointing up), x the shorter of the other two, same sign rule.
+/// Non-finite points are skipped; the result is deterministic (full_3d seeds
+/// CGAL's search with a fixed seed).
 /// Throws InvalidInputError naming the cause for an empty model, fewer than
-/// four finite points, or an edge shorter than `min_extent` (a flat object).
+/// four finite points, an edge shorter than `min_extent` (a flat object; the
+/// message gives the measured extents), or an unknown method.
 Obb computeObb(const PointCloud& model_W, const ObbOptions& options = {});
 
 }  // namespace aom::planning

@@ -1,0 +1,40 @@
+#include "aom/core/pipeline_settings.hpp"
+
+namespace aom::core {
+
+const ParamSchema& pipelineSchema() {
+  static const ParamSchema schema = [] {
+    ParamSchema s;
+    // Inner loop: one rotation of the object on its current support.
+    s.real("loop_degrees", 360.0, "deg", "accumulated rotation about the table normal that closes a loop").range(90, 720);
+    s.integer("max_pushes_per_loop", 60, "", "pushes after which a loop is closed whatever it turned").range(2, 1000);
+    s.integer("max_failed_pushes", 3, "", "consecutive failed pushes or registrations before the loop ends early")
+        .range(1, 100);
+    s.real("min_step_fitness", 0.3, "", "registration fitness below which a step is re-captured and re-planned")
+        .range(0.0, 1.0);
+    s.integer("non_neighbour_stride", 3, "", "every n-th frame also gets an edge to the frame two ahead").range(1, 100);
+    // Model.
+    s.real("model_voxel", 0.002, "m", "voxel of the fused model (model.ply)").range(0.0005, 0.05);
+    s.real("inter_loop_min_fitness", 0.6, "", "ICP fitness below which inter-loop registration goes global")
+        .range(0.0, 1.0);
+    // Planning.
+    s.choice("obb_method", "upright", {"upright", "full_3d"}, "OBB of the model: z along the table normal, or CGAL 3-D");
+    s.real("map_voxel", 0.003, "m", "voxel of the five-state map").range(0.0005, 0.05);
+    s.real("map_margin", 0.015, "m", "map margin around the OBB on every side").range(0.0, 0.5);
+    s.real("map_carve_margin", 0.003, "m",
+           "voxels this close in front of a measured point are not carved (depth noise would carve false holes)")
+        .range(0.0, 0.05);
+    s.integer("map_max_mb", 512, "MB", "refuse voxel maps larger than this").range(1, 65536);
+    s.real("expected_push_deg", 15.0, "deg",
+           "rotation per push assumed for the simulated views when no loop has measured it yet")
+        .range(1.0, 90.0);
+    s.real("min_push_width", 0.04, "m", "pushability: narrower footprint side on the new support").range(0.0, 1.0);
+    s.integer("min_ocplane_voxels", 30, "", "the model is complete when fewer unseen-surface voxels remain").atLeast(0);
+    s.integer("max_loops", 4, "", "rotation loops at most, the first included").range(1, 50);
+    s.integer("max_support_change_attempts", 3, "", "next-best tasks tried when a support change fails").range(1, 17);
+    return s;
+  }();
+  return schema;
+}
+
+}  // namespace aom::core

@@ -1,0 +1,40 @@
+#pragma once
+// The run folder's files that come from the pipeline alone (no ground
+// truth): model.ply, mesh.ply, obb.json, loops.csv (the method's Table 1),
+// tasks.csv, registration_quality.csv with its pictures (Fig. 6), and the
+// voxel map of every loop. Each is rewritten or appended as soon as its data
+// exists, so a run that fails half way leaves everything up to that point.
+#include <string>
+#include <vector>
+
+#include <aom/types.hpp>
+
+#include "aom/planning/candidates.hpp"
+#include "aom/planning/voxel_map.hpp"
+
+namespace aom::pipeline {
+
+struct LoopRecord;
+
+class Outputs {
+ public:
+  explicit Outputs(std::string run_directory);
+  const std::string& directory() const { return directory_; }
+
+  void writeModel(const PointCloud& model_M) const;
+  void writeMesh(const TriangleMesh& mesh) const;
+  void writeObb(const Obb& obb) const;
+  void writeLoopRow(const LoopRecord& loop);
+  void writeTasks(int loop, const std::vector<planning::CandidateEvaluation>& candidates);
+  /// K = 100 mean distance and neighbours within 3 mm of the merged loop,
+  /// before (chained pairwise poses) and after loop optimisation.
+  void writeRegistrationQuality(int loop, const std::vector<PointCloud>& before, const std::vector<PointCloud>& after);
+  void writeMap(int loop, const planning::VoxelMap& map) const;
+
+ private:
+  std::string path(const std::string& name) const;
+  std::string directory_;
+  bool loops_header_ = false, tasks_header_ = false, quality_header_ = false;
+};
+
+}  // namespace aom::pipeline

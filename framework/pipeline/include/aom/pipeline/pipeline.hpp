@@ -1,0 +1,138 @@
+#pragma once
+// The modelling pipeline: the inner loop (capture, segment, keypoint guess,
+// registration, push, until one turn), loop optimisation, inter-loop
+// registration, and the outer loop (OBB, voxel map, 17 candidates, Θ, support
+// change) until nothing new can be seen. No ground truth reaches it: an
+// Observer on the host side may look at the world when a frame is taken.
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <aom/arm.hpp>
+#include <aom/camera.hpp>
+#include <aom/features.hpp>
+#include <aom/grasp_evaluator.hpp>
+#include <aom/loop_optimizer.hpp>
+#include <aom/mesher.hpp>
+#include <aom/params.hpp>
+#include <aom/push_planner.hpp>
+#include <aom/registration.hpp>
+#include <aom/segmenter.hpp>
+#include <aom/stability_checker.hpp>
+#include <aom/task_scorer.hpp>
+
+#include "aom/planning/candidates.hpp"
+#include "aom/planning/voxel_map.hpp"
+
+namespace aom::core {
+class InstanceSet;
+class RunLog;
+}  // namespace aom::core
+
+namespace aom::pipeline {
+
+/// The `pipeline:` section (core::pipelineSchema()) as typed settings.
+struct Settings {
+  double loop_degrees = 360.0;
+  int max_pushes_per_loop = 60;
+  int max_failed_pushes = 3;
+  double min_step_fitness = 0.3;
+  int non_neighbour_stride = 3;
+  double model_voxel = 0.002;
+  double inter_loop_min_fitness = 0.6;
+  std::string obb_method = "upright";
+  planning::VoxelMapSettings map;
+  double expected_push_deg = 15.0;
+  planning::CandidateSettings candidates;
+  planning::TerminationSettings termination;
+  int max_support_change_attempts = 3;
+};
+Settings settingsFrom(const Params& pipeline_section);
+
+/// The plugins of the run's slots. Every one but the mesher is required.
+struct Plugins {
+  Camera* camera = nullptr;
+  Arm* arm = nullptr;
+  Segmenter* segmenter = nullptr;
+  FeatureMatcher* features = nullptr;
+  Registration* registration = nullptr;
+  LoopOptimizer* loop_optimizer = nullptr;
+  PushPlanner* push_planner = nullptr;
+  GraspEvaluator* grasp = nullptr;
+  StabilityChecker* stability = nullptr;
+  TaskScorer* scorer = nullptr;
+  Mesher* mesher = nullptr;
+};
+/// Looks the slots up by kind name; throws Error naming every missing slot.
+Plugins pluginsFrom(const core::InstanceSet& instances);
+
+/// One kept frame of a rotation loop.
+struct FrameRecord {
+  int loop = 0;
+  int index = 0;                    ///< within its loop
+  std::uint64_t frame_index = 0;    ///< the camera's running number
+  PointCloud object_W;              ///< segmented object, table frame when taken
+  std::vector<Eigen::Vector3f> surroundings_W;  ///< table points around the object (free space for the map)
+  Eigen::Vector3d camera_W = Eigen::Vector3d::Zero();
+  Pose3 T_L_odometry = Pose3::Identity();  ///< chained pairwise registrations, loop frame L
+  Pose3 T_L = Pose3::Identity();           ///< after loop optimisation
+  double fitness = 1.0;                    ///< registration to the previous frame
+  double yaw_deg = 0.0;                    ///< estimated turn since the previous frame
+};
+
+/// What one loop produced and decided.
+struct LoopRecord {
+  int loop = 0;
+  std::vector<FrameRecord> frames;
+  LoopSolution solution;
+  double closure_before_deg = 0, closure_before_mm = 0, closure_after_deg = 0, closure_after_mm = 0;
+  double turned_deg = 0.0;
+  int pushes = 0;
+  Pose3 T_M_L = Pose3::Identity();  ///< the loop frame in the model frame (inter-loop registration)
+  bool inter_loop_global = false;
+  double inter_loop_fitness = 1.0;
+  Obb obb;                           ///< of the model after this loop, table frame now
+  Eigen::Vector3i map_dims = Eigen::Vector3i::Zero();
+  planning::VoxelCounts counts;
+  std::vector<planning::CandidateEvaluation> candidates;
+  std::string chosen_task;          ///< "" when the run stopped after this loop
+  double chosen_theta = 0.0;
+  std::string support_change;       ///< what the arm reported
+};
+
+struct Result {
+  bool complete = false;            ///< stopped because nothing was left to see
+  std::string stop_reason;
+  std::vector<LoopRecord> loops;
+  PointCloud model_M;               ///< fused model, model frame (frame 0 of loop 0)
+  Pose3 T_W_M = Pose3::Identity();  ///< where the model frame is in the table frame at the end
+  std::optional<TriangleMesh> mesh;
+  double ocplane_fraction = 0.0;    ///< ocplane voxels / all voxels of the last map
+};
+
+/// Called on the host side; may read the world (evaluation), never feeds back.
+class Observer {
+ public:
+  virtual ~Observer() = default;
+  virtual void onFrameKept(const FrameRecord&) {}
+  virtual void onLoopDone(const LoopRecord&) {}
+};
+
+class Pipeline {
+ public:
+  Pipeline(const Plugins& plugins, const Settings& settings, core::RunLog& log, std::string run_directory,
+           Observer* observer = nullptr);
+  ~Pipeline();
+  /// Runs to termination. Outputs that depend only on the pipeline (model.ply,
+  /// loops.csv, tasks.csv, registration_quality.*, obb.json) are written to
+  /// the run folder as they become available.
+  Result run();
+
+ private:
+  class Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace aom::pipeline

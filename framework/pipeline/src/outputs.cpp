@@ -1,0 +1,105 @@
+#include "aom/pipeline/outputs.hpp"
+
+#include <filesystem>
+#include <fstream>
+
+#include <aom/errors.hpp>
+
+#include "aom/evaluation/metrics.hpp"
+#include "aom/perception/quality.hpp"
+#include "aom/pipeline/pipeline.hpp"
+
+namespace aom::pipeline {
+namespace {
+
+std::ofstream openFor(const std::string& path, bool append) {
+  std::ofstream out(path, append ? std::ios::app : std::ios::trunc);
+  if (!out) throw Error("cannot write '" + path + "'; check that the run folder exists and is writable");
+  return out;
+}
+
+/// Every `stride`-th point of every cloud: the quality figures cost K = 100
+/// neighbours per point, so a loop's ~500 k points are thinned first.
+PointCloud merged(const std::vector<PointCloud>& clouds, std::size_t stride) {
+  PointCloud all;
+  for (std::size_t i = 0; i < clouds.size(); ++i)
+    for (std::size_t k = i % stride; k < clouds[i].size(); k += stride) all.xyz.push_back(clouds[i].xyz[k]);
+  return all;
+}
+
+std::vector<double> counted(const std::vector<int>& counts) { return {counts.begin(), counts.end()}; }
+
+}  // namespace
+
+Outputs::Outputs(std::string run_directory) : directory_(std::move(run_directory)) {}
+
+std::string Outputs::path(const std::string& name) const { return (std::filesystem::path(directory_) / name).string(); }
+
+void Outputs::writeModel(const PointCloud& model_M) const { evaluation::writePly(path("model.ply"), model_M); }
+
+void Outputs::writeMesh(const TriangleMesh& mesh) const { evaluation::writePly(path("mesh.ply"), mesh); }
+
+void Outputs::writeObb(const Obb& obb) const {
+  std::ofstream out = openFor(path("obb.json"), false);
+  const Eigen::Matrix4d T = obb.T_W_B.matrix();
+  out << "{\n  \"frame\": \"table frame at the end of the run\",\n  \"extents_m\": [" << obb.extents.x() << ", "
+      << obb.extents.y() << ", " << obb.extents.z() << "],\n  \"T_W_B\": [";
+  for (int r = 0; r < 4; ++r)
+    out << (r ? ", " : "") << "[" << T(r, 0) << ", " << T(r, 1) << ", " << T(r, 2) << ", " << T(r, 3) << "]";
+  out << "]\n}\n";
+}
+
+void Outputs::writeLoopRow(const LoopRecord& r) {
+  std::ofstream out = openFor(path("loops.csv"), loops_header_);
+  if (!loops_header_)
+    out << "loop,frames,pushes,turned_deg,obb_x_mm,obb_y_mm,obb_z_mm,map_x,map_y,map_z,empty,occupied,occluded,ocplane,"
+           "unlabeled,closure_before_deg,closure_after_deg,inter_loop_fitness,chosen_task,theta\n";
+  loops_header_ = true;
+  out << r.loop + 1 << ',' << r.frames.size() << ',' << r.pushes << ',' << std::abs(r.turned_deg) << ','
+      << r.obb.extents.x() * 1e3 << ',' << r.obb.extents.y() * 1e3 << ',' << r.obb.extents.z() * 1e3 << ','
+      << r.map_dims.x() << ',' << r.map_dims.y() << ',' << r.map_dims.z() << ',' << r.counts.empty << ','
+      << r.counts.occupied << ',' << r.counts.occluded << ',' << r.counts.ocplane << ',' << r.counts.unlabeled << ','
+      << r.closure_before_deg << ',' << r.closure_after_deg << ',' << r.inter_loop_fitness << ','
+      << (r.chosen_task.empty() ? "-" : r.chosen_task) << ',' << r.chosen_theta << '\n';
+}
+
+void Outputs::writeTasks(int loop, const std::vector<planning::CandidateEvaluation>& candidates) {
+  std::ofstream out = openFor(path("tasks.csv"), tasks_header_);
+  if (!tasks_header_) planning::writeTasksCsvHeader(out);
+  tasks_header_ = true;
+  planning::writeTasksCsvRows(out, loop + 1, candidates);
+}
+
+void Outputs::writeRegistrationQuality(int loop, const std::vector<PointCloud>& before,
+                                       const std::vector<PointCloud>& after) {
+  const auto before_q = perception::computeQuality(merged(before, 8), 100, 0.003);
+  const auto after_q = perception::computeQuality(merged(after, 8), 100, 0.003);
+  const auto distance = [](const perception::QualityFigures& q) {
+    return perception::histogram(q.mean_knn_distance, 0.0, 0.02, 40);
+  };
+  const auto neighbours = [](const perception::QualityFigures& q) {
+    return perception::histogram(counted(q.neighbours_within), 0.0, 60.0, 30);
+  };
+  const std::string tag = "loop" + std::to_string(loop + 1);
+  std::ofstream out = openFor(path("registration_quality.csv"), quality_header_);
+  if (!quality_header_) out << "loop,figure,bin_start,bin_end,before,after\n";
+  quality_header_ = true;
+  const auto rows = [&](const char* figure, const perception::Histogram& b, const perception::Histogram& a) {
+    for (std::size_t i = 0; i < b.counts.size(); ++i)
+      out << loop + 1 << ',' << figure << ',' << b.lo + double(i) * b.binWidth() << ','
+          << b.lo + double(i + 1) * b.binWidth() << ',' << b.counts[i] << ',' << a.counts[i] << '\n';
+  };
+  rows("mean_distance_k100_m", distance(before_q), distance(after_q));
+  rows("neighbours_within_3mm", neighbours(before_q), neighbours(after_q));
+  perception::writeHistogramSvg(path("quality_mean_distance_" + tag + ".svg"), distance(before_q), distance(after_q),
+                                "Loop " + std::to_string(loop + 1) + ": mean distance to the 100 nearest neighbours",
+                                "mean distance (m)");
+  perception::writeHistogramSvg(path("quality_neighbours_" + tag + ".svg"), neighbours(before_q), neighbours(after_q),
+                                "Loop " + std::to_string(loop + 1) + ": neighbours within 3 mm", "neighbours");
+}
+
+void Outputs::writeMap(int loop, const planning::VoxelMap& map) const {
+  map.save(path("voxel_map_loop" + std::to_string(loop + 1) + ".bin"));
+}
+
+}  // namespace aom::pipeline

@@ -1,0 +1,391 @@
+// The two loops of the method. See pipeline.hpp and docs/architecture.md.
+#include "aom/pipeline/pipeline.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <numeric>
+#include <sstream>
+
+#include <aom/errors.hpp>
+
+#include "aom/core/run_log.hpp"
+#include "aom/perception/inter_loop.hpp"
+#include "aom/perception/model.hpp"
+#include "aom/pipeline/outputs.hpp"
+#include "aom/planning/obb.hpp"
+
+namespace aom::pipeline {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+using Clock = std::chrono::steady_clock;
+
+double seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
+
+/// Rotation of a motion about the table normal, degrees.
+double yawDeg(const Pose3& motion) {
+  const Eigen::Matrix3d& R = motion.linear();
+  return std::atan2(R(1, 0) - R(0, 1), R(0, 0) + R(1, 1)) / kDeg;
+}
+
+std::string fixed(double value, int digits) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.*f", digits, value);
+  return text;
+}
+
+/// A captured and segmented frame, with what the feature step needs.
+struct Capture {
+  RgbdFrame rgbd;
+  Segmentation segmentation;
+};
+
+/// Table points within `radius` of the object's centroid: free space the
+/// camera saw around the object (the table itself is not the object).
+std::vector<Eigen::Vector3f> surroundings(const RgbdFrame& frame, const Eigen::Vector3d& centre, double radius) {
+  std::vector<Eigen::Vector3f> points;
+  const Intrinsics& K = frame.intrinsics;
+  for (int v = 0; v < K.height; v += 2)
+    for (int u = 0; u < K.width; u += 2) {
+      const float z = frame.depthAt(u, v);
+      if (!std::isfinite(z)) continue;
+      const Eigen::Vector3d p = frame.T_W_C * K.backProject(u, v, z);
+      if (std::abs(p.z()) < 0.004 && (p - centre).head<2>().norm() < radius) points.push_back(p.cast<float>());
+    }
+  return points;
+}
+
+}  // namespace
+
+class Pipeline::Impl {
+ public:
+  Impl(const Plugins& plugins, const Settings& settings, core::RunLog& log, std::string run_directory, Observer* observer)
+      : p_(plugins), s_(settings), log_(log), outputs_(std::move(run_directory)), observer_(observer) {}
+
+  Result run() {
+    start_ = Clock::now();
+    Result result;
+    Pose3 prior_T_M_L = Pose3::Identity();
+    for (int loop = 0;; ++loop) {
+      try {
+        LoopRecord record = rotationLoop(loop);
+        closeLoop(record);
+        mergeLoop(record, prior_T_M_L);
+        const Pose3 T_M_last = record.T_M_L * record.frames.back().T_L;
+        result.T_W_M = T_M_last.inverse();
+        outputs_.writeModel(model_M_);
+        const bool stop = plan(record, result);
+        loops_.push_back(std::move(record));
+        LoopRecord& done = loops_.back();
+        ActionResult change;
+        if (!stop) change = changeSupport(done, result);
+        outputs_.writeLoopRow(done);
+        if (observer_) observer_->onLoopDone(done);
+        if (stop || !change.success) break;
+        prior_T_M_L = T_M_last * change.intended_motion_W.inverse();
+      } catch (const Error& error) {
+        result.stop_reason = "stopped in loop " + std::to_string(loop + 1) + ": " + error.what();
+        log_.error(result.stop_reason + " (the partial model is kept)");
+        break;
+      }
+    }
+    result.loops = loops_;
+    result.model_M = model_M_;
+    finishModel(result);
+    log_.info("done in " + fixed(seconds(start_), 1) + " s: " + result.stop_reason);
+    return result;
+  }
+
+ private:
+  // ------------------------------------------------------------ inner loop
+
+  Capture capture(const std::optional<Eigen::Vector3d>& last_centroid) {
+    for (int attempt = 0; attempt < 3; ++attempt) {
+      Capture c;
+      c.rgbd = p_.camera->capture();
+      c.segmentation = p_.segmenter->segment(c.rgbd, {last_centroid});
+      if (c.segmentation.found && c.segmentation.object_W.size() >= 100) return c;
+      log_.warn("capture " + std::to_string(attempt + 1) + ": " +
+                (c.segmentation.found ? "too few object points" : c.segmentation.reason) + "; capturing again");
+    }
+    throw Error("the object is lost: three captures in a row found no object on the table");
+  }
+
+  FrameRecord frameOf(const Capture& c, int loop, int index) const {
+    FrameRecord f;
+    f.loop = loop;
+    f.index = index;
+    f.frame_index = c.rgbd.index;
+    f.object_W = c.segmentation.object_W;
+    f.surroundings_W = surroundings(c.rgbd, c.segmentation.centroid_W, 0.3);
+    f.camera_W = c.rgbd.T_W_C.translation();
+    return f;
+  }
+
+  LoopRecord rotationLoop(int loop) {
+    LoopRecord record;
+    record.loop = loop;
+    Capture previous = capture(std::nullopt);
+    keep(record, frameOf(previous, loop, 0));
+    PushHistory history;
+    int failed = 0;
+    const auto loop_start = Clock::now();
+    while (std::abs(record.turned_deg) < s_.loop_degrees && record.pushes < s_.max_pushes_per_loop &&
+           failed < s_.max_failed_pushes) {
+      const PushPlan plan = p_.push_planner->plan(previous.rgbd, previous.segmentation.object_W, history);
+      const ActionResult pushed = p_.arm->push(plan.action);
+      ++record.pushes;
+      if (!pushed.success) {
+        ++failed, history = {};
+        log_.warn("loop " + std::to_string(loop + 1) + ": push failed (" + pushed.message + "); planning a new one");
+        continue;
+      }
+      Capture current = capture(previous.segmentation.centroid_W);
+      const InitialGuess guess = p_.features->estimate(previous.rgbd, previous.segmentation.mask, current.rgbd,
+                                                       current.segmentation.mask);
+      const RegistrationResult reg =
+          p_.registration->align(current.segmentation.object_W, previous.segmentation.object_W, guess.T_previous_current);
+      if (!reg.converged || reg.fitness < s_.min_step_fitness) {
+        ++failed, history = {};
+        log_.warn("loop " + std::to_string(loop + 1) + ": registration fitness " + fixed(reg.fitness, 2) + " < " +
+                  fixed(s_.min_step_fitness, 2) + " (min_step_fitness); frame dropped, planning a new push");
+        continue;
+      }
+      failed = 0;
+      const Pose3 motion_W = reg.T_target_source.inverse();
+      history = {plan.action, motion_W, yawDeg(motion_W) * kDeg};
+      FrameRecord frame = frameOf(current, loop, int(record.frames.size()));
+      frame.T_L_odometry = record.frames.back().T_L_odometry * reg.T_target_source;
+      frame.fitness = reg.fitness;
+      frame.yaw_deg = yawDeg(motion_W);
+      record.turned_deg += frame.yaw_deg;
+      edges_.push_back({frame.index - 1, frame.index, reg.T_target_source, reg.information, reg.correspondences});
+      keep(record, std::move(frame));
+      progress(record, reg, guess, loop_start);
+      previous = std::move(current);
+    }
+    if (record.frames.size() < 3) throw Error("the loop kept fewer than 3 frames; the object could not be turned");
+    return record;
+  }
+
+  void keep(LoopRecord& record, FrameRecord frame) {
+    if (record.frames.empty()) edges_.clear();
+    record.frames.push_back(std::move(frame));
+    if (observer_) observer_->onFrameKept(record.frames.back());
+  }
+
+  void progress(const LoopRecord& r, const RegistrationResult& reg, const InitialGuess& guess, Clock::time_point start) {
+    const double turned = std::abs(r.turned_deg);
+    const double elapsed = seconds(start);
+    const double expected = turned > 1 ? elapsed * (s_.loop_degrees - turned) / turned : 0.0;
+    log_.info("loop " + std::to_string(r.loop + 1) + " step " + std::to_string(r.frames.size() - 1) + ": turned " +
+              fixed(turned, 1) + " of " + fixed(s_.loop_degrees, 0) + " deg, fitness " + fixed(reg.fitness, 2) +
+              ", rmse " + fixed(reg.inlier_rmse * 1e3, 2) + " mm, keypoint inliers " + std::to_string(guess.inliers) +
+              (guess.fallback ? " (identity guess)" : "") + "; " + fixed(elapsed, 0) + " s, about " +
+              fixed(std::max(0.0, expected), 0) + " s to go in this loop");
+  }
+
+  // ------------------------------------------------------------ loop closure
+
+  void closeLoop(LoopRecord& record) {
+    std::vector<PointCloud> clouds;
+    for (const auto& f : record.frames) clouds.push_back(f.object_W);
+    LoopGraph graph;
+    for (const auto& f : record.frames) graph.initial_poses.push_back(f.T_L_odometry);
+    graph.edges = edges_;
+    const int n = int(clouds.size());
+    const auto addEdge = [&](int from, int to) {
+      const Pose3 guess = graph.initial_poses[std::size_t(from)].inverse() * graph.initial_poses[std::size_t(to)];
+      const RegistrationResult r = p_.registration->align(clouds[std::size_t(to)], clouds[std::size_t(from)], guess);
+      if (!r.converged || r.fitness < s_.min_step_fitness) return false;
+      graph.edges.push_back({from, to, r.T_target_source, r.information, r.correspondences});
+      return true;
+    };
+    const bool closed = addEdge(n - 1, 0);
+    if (!closed) log_.warn("loop " + std::to_string(record.loop + 1) + ": the closure edge did not register; optimising without it");
+    for (int i = 0; i + 2 < n; i += s_.non_neighbour_stride) addEdge(i, i + 2);
+    record.solution = p_.loop_optimizer->optimize(clouds, graph);
+    for (std::size_t i = 0; i < record.frames.size(); ++i) record.frames[i].T_L = record.solution.poses[i];
+    if (closed) closureErrors(record, graph);
+    writeQuality(record);
+    log_.info("loop " + std::to_string(record.loop + 1) + " closed: " + std::to_string(n) + " frames, " +
+              std::to_string(record.pushes) + " pushes, turned " + fixed(std::abs(record.turned_deg), 1) +
+              " deg; closure error " + fixed(record.closure_before_deg, 2) + " deg / " +
+              fixed(record.closure_before_mm, 1) + " mm -> " + fixed(record.closure_after_deg, 2) + " deg / " +
+              fixed(record.closure_after_mm, 1) + " mm");
+  }
+
+  void closureErrors(LoopRecord& record, const LoopGraph& graph) {
+    const LoopEdge* closure = nullptr;
+    for (const auto& edge : graph.edges)
+      if (edge.from == int(record.frames.size()) - 1 && edge.to == 0) closure = &edge;
+    const auto error = [&](const Pose3& first, const Pose3& last, double& deg, double& mm) {
+      const Pose3 gap = closure->T_from_to.inverse() * (last.inverse() * first);
+      deg = Eigen::AngleAxisd(gap.linear()).angle() / kDeg;
+      mm = gap.translation().norm() * 1e3;
+    };
+    error(record.frames.front().T_L_odometry, record.frames.back().T_L_odometry, record.closure_before_deg,
+          record.closure_before_mm);
+    error(record.frames.front().T_L, record.frames.back().T_L, record.closure_after_deg, record.closure_after_mm);
+  }
+
+  void writeQuality(const LoopRecord& record) {
+    std::vector<PointCloud> before, after;
+    for (const auto& f : record.frames) {
+      before.push_back(perception::transformed(f.object_W, f.T_L_odometry));
+      after.push_back(perception::transformed(f.object_W, f.T_L));
+    }
+    outputs_.writeRegistrationQuality(record.loop, before, after);
+  }
+
+  // ------------------------------------------------------------ outer loop
+
+  void mergeLoop(LoopRecord& record, const Pose3& prior_T_M_L) {
+    std::vector<PointCloud> clouds;
+    for (const auto& f : record.frames) clouds.push_back(perception::transformed(f.object_W, f.T_L));
+    PointCloud partial = perception::removeStatisticalOutliers(perception::fuseVoxelGrid(clouds, s_.model_voxel));
+    if (record.loop == 0) {
+      record.T_M_L = Pose3::Identity();
+      model_M_ = std::move(partial);
+      return;
+    }
+    perception::InterLoopOptions options;
+    options.min_fitness = s_.inter_loop_min_fitness;
+    const perception::InterLoopResult r =
+        perception::registerLoop(partial, model_M_, prior_T_M_L, *p_.registration, options);
+    record.T_M_L = r.registration.T_target_source;
+    record.inter_loop_global = r.used_global;
+    record.inter_loop_fitness = r.registration.fitness;
+    log_.info("loop " + std::to_string(record.loop + 1) + " registered to the model: fitness " +
+              fixed(r.registration.fitness, 2) + (r.used_global ? " (global registration fallback)" : "") +
+              (r.succeeded ? "" : " - below inter_loop_min_fitness, kept anyway"));
+    model_M_ = perception::removeStatisticalOutliers(
+        perception::fuseVoxelGrid({model_M_, perception::transformed(partial, record.T_M_L)}, s_.model_voxel));
+  }
+
+  /// OBB, voxel map, candidates and the decision to stop. True = stop.
+  bool plan(LoopRecord& record, Result& result) {
+    const PointCloud model_W = perception::transformed(model_M_, result.T_W_M);
+    planning::ObbOptions obb_options;
+    obb_options.method = s_.obb_method;
+    record.obb = planning::computeObb(model_W, obb_options);
+    planning::VoxelMap map = buildMap(record, result.T_W_M);
+    record.map_dims = map.dims();
+    record.counts = map.counts();
+    result.ocplane_fraction = double(record.counts.ocplane) / double(std::max<std::int64_t>(1, record.counts.total()));
+    outputs_.writeMap(record.loop, map);
+
+    planning::PlanningScene scene;
+    scene.model_W = &model_W;
+    scene.obb = record.obb;
+    scene.map = &map;
+    scene.T_W_camera.translation() = record.frames.back().camera_W;
+    scene.quality = meanFitness(record);
+    planning::CandidateSettings candidates = s_.candidates;
+    candidates.expected_push_deg = std::clamp(std::abs(record.turned_deg) / std::max(1, int(record.frames.size()) - 1),
+                                              1.0, 90.0);
+    record.candidates = planning::evaluateCandidates(
+        scene, {p_.grasp, p_.stability, p_.scorer, p_.arm->motionCost()}, candidates);
+    outputs_.writeTasks(record.loop, record.candidates);
+    const planning::TerminationDecision decision =
+        planning::decideTermination(record.candidates, record.counts, record.loop + 1, s_.termination);
+    const int best = planning::bestCandidate(record.candidates);
+    log_.info("loop " + std::to_string(record.loop + 1) + " map " + std::to_string(map.dims().x()) + " x " +
+              std::to_string(map.dims().y()) + " x " + std::to_string(map.dims().z()) + ": " +
+              std::to_string(record.counts.ocplane) + " ocplane voxels left (" +
+              fixed(100 * result.ocplane_fraction, 2) + " %), " + std::to_string(record.counts.occupied) +
+              " occupied" +
+              (best >= 0 ? "; best task " + record.candidates[std::size_t(best)].factors.task.name() + " with Θ " +
+                               fixed(record.candidates[std::size_t(best)].theta, 4)
+                         : "; no valid task"));
+    if (!decision.stop) return false;
+    result.stop_reason = decision.reason;
+    result.complete = record.counts.ocplane < s_.termination.min_ocplane_voxels;
+    return true;
+  }
+
+  double meanFitness(const LoopRecord& record) const {
+    double sum = 0;
+    for (std::size_t i = 1; i < record.frames.size(); ++i) sum += record.frames[i].fitness;
+    return std::clamp(sum / double(std::max<std::size_t>(1, record.frames.size() - 1)), 0.0, 1.0);
+  }
+
+  /// Every kept frame of every loop, in the table frame now.
+  planning::VoxelMap buildMap(const LoopRecord& current, const Pose3& T_W_M) const {
+    planning::VoxelMap map(current.obb, s_.map);
+    map.markSupport(0.0);
+    const auto integrateLoop = [&](const LoopRecord& loop) {
+      for (const FrameRecord& f : loop.frames) {
+        const Pose3 T = T_W_M * loop.T_M_L * f.T_L;
+        std::vector<Eigen::Vector3f> object, around;
+        for (const auto& p : f.object_W.xyz) object.push_back((T * p.cast<double>()).cast<float>());
+        for (const auto& p : f.surroundings_W) around.push_back((T * p.cast<double>()).cast<float>());
+        map.integrateFreeSpace(T * f.camera_W, around);
+        map.integrate(T * f.camera_W, object);
+      }
+    };
+    for (const auto& loop : loops_) integrateLoop(loop);
+    integrateLoop(current);  // not in loops_ yet
+    map.labelOcplane();
+    return map;
+  }
+
+  /// Tries the candidates by falling Θ until one support change succeeds.
+  ActionResult changeSupport(LoopRecord& record, Result& result) {
+    std::vector<std::size_t> order(record.candidates.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return record.candidates[a].theta > record.candidates[b].theta; });
+    ActionResult last;
+    for (int attempt = 0; attempt < s_.max_support_change_attempts && attempt < int(order.size()); ++attempt) {
+      const planning::CandidateEvaluation& c = record.candidates[order[std::size_t(attempt)]];
+      if (c.theta <= 0) break;
+      log_.info("support change " + c.factors.task.name() + " (Θ " + fixed(c.theta, 4) + ")");
+      last = p_.arm->changeSupport({c.factors.task, record.obb});
+      if (last.success) {
+        record.chosen_task = c.factors.task.name();
+        record.chosen_theta = c.theta;
+        record.support_change = last.message;
+        return last;
+      }
+      log_.warn("support change " + c.factors.task.name() + " failed: " + last.message + "; trying the next task");
+    }
+    result.stop_reason = "no support change succeeded (last: " + last.message + "); the partial model is kept";
+    record.support_change = last.message;
+    return last;
+  }
+
+  void finishModel(Result& result) {
+    if (p_.mesher != nullptr && result.model_M.size() >= 100) {
+      try {
+        result.mesh = p_.mesher->reconstruct(result.model_M);
+        outputs_.writeMesh(*result.mesh);
+      } catch (const Error& error) {
+        log_.warn(std::string("meshing failed: ") + error.what() + "; model.ply is still written");
+      }
+    }
+    outputs_.writeModel(result.model_M);
+    outputs_.writeObb(loops_.empty() ? Obb{} : loops_.back().obb);
+  }
+
+  Plugins p_;
+  Settings s_;
+  core::RunLog& log_;
+  Outputs outputs_;
+  Observer* observer_;
+  Clock::time_point start_;
+  std::vector<LoopRecord> loops_;
+  std::vector<LoopEdge> edges_;  ///< neighbour edges of the loop being recorded
+  PointCloud model_M_;
+};
+
+Pipeline::Pipeline(const Plugins& plugins, const Settings& settings, core::RunLog& log, std::string run_directory,
+                   Observer* observer)
+    : impl_(std::make_unique<Impl>(plugins, settings, log, std::move(run_directory), observer)) {}
+Pipeline::~Pipeline() = default;
+Result Pipeline::run() { return impl_->run(); }
+
+}  // namespace aom::pipeline

@@ -1,0 +1,240 @@
+// Candidate support changes: simulated views through the voxel map and the
+// factors of Θ. See candidates.hpp.
+#include "aom/planning/candidates.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include <aom/errors.hpp>
+
+namespace aom::planning {
+namespace {
+
+constexpr ObbSide kPX = ObbSide::PosX, kNX = ObbSide::NegX, kPY = ObbSide::PosY, kNY = ObbSide::NegY,
+                  kPZ = ObbSide::PosZ, kNZ = ObbSide::NegZ;
+
+int axisOf(ObbSide side) { return static_cast<int>(side) / 2; }
+
+Pose3 lookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target) {
+  // OpenCV camera axes: z forward, x right, y down (z up in the scene).
+  const Eigen::Vector3d z = (target - eye).normalized();
+  Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ());
+  if (x.norm() < 1e-9) x = Eigen::Vector3d::UnitX();
+  x.normalize();
+  Pose3 pose = Pose3::Identity();
+  pose.linear() << x, z.cross(x), z;
+  pose.translation() = eye;
+  return pose;
+}
+
+// A pinhole camera whose pixels cover `spacing` metres at `distance`, wide
+// enough for a sphere of `radius` there.
+Intrinsics virtualIntrinsics(double distance, double radius, double spacing) {
+  Intrinsics k;
+  k.fx = k.fy = distance / spacing;
+  const double half_angle = std::asin(std::min(0.99, radius / distance));
+  const int half = int(std::ceil(k.fx * std::tan(half_angle))) + 1;
+  k.width = k.height = 2 * half;
+  k.cx = k.cy = half - 0.5;
+  return k;
+}
+
+Feasibility pushability(const Obb& obb, ObbSide support, double min_width) {
+  const int axis = axisOf(support);
+  const double width = std::min(obb.extents[(axis + 1) % 3], obb.extents[(axis + 2) % 3]);
+  if (width < min_width)
+    return {false, 0.0,
+            "the footprint on " + std::string(toString(support)) + " is " + std::to_string(width) +
+                " m wide; pushing needs at least " + std::to_string(min_width) + " m (min_push_width)"};
+  return {true, 1.0, ""};
+}
+
+void requireScene(const PlanningScene& scene, const PlanningPlugins& plugins) {
+  const auto require = [](bool ok, const std::string& what) {
+    if (!ok) throw InvalidInputError("evaluateCandidates: " + what);
+  };
+  require(scene.model_W != nullptr && !scene.model_W->empty(), "the model is empty; nothing to plan from");
+  require(scene.map != nullptr, "no voxel map; build one over the model's OBB first");
+  require(scene.obb.extents.allFinite() && (scene.obb.extents.array() > 0).all(), "the OBB needs positive extents");
+  require(plugins.grasp && plugins.stability && plugins.scorer,
+          "a grasp_evaluator, a stability_checker and a task_scorer are all needed");
+  require(std::isfinite(scene.quality) && scene.quality >= 0 && scene.quality <= 1,
+          "quality must lie in [0, 1]; got " + std::to_string(scene.quality));
+}
+
+}  // namespace
+
+const std::vector<SupportTask>& candidateTasks() {
+  static const std::vector<SupportTask> tasks = {
+      {kPX, kNX}, {kPX, kPZ}, {kNX, kPX}, {kNX, kPZ}, {kPY, kNY}, {kPY, kPZ}, {kNY, kPY}, {kNY, kPZ}, {kPZ, kPX},
+      {kPZ, kNX}, {kPZ, kPY}, {kPZ, kNY}, {kPX, kPX}, {kNX, kNX}, {kPY, kPY}, {kNY, kNY}, {kPZ, kPZ}};
+  return tasks;
+}
+
+int closingAxis(const SupportTask& task, const Eigen::Vector3d& extents) {
+  int closing = -1;
+  for (const int axis : {0, 1})
+    if (axis != axisOf(task.approach) && axis != axisOf(task.support) &&
+        (closing < 0 || extents[axis] < extents[closing]))
+      closing = axis;
+  return closing;
+}
+
+Eigen::Matrix3d supportChangeRotation(const SupportTask& task, const Eigen::Vector3d& extents) {
+  const int closing = closingAxis(task, extents);
+  if (closing < 0) return Eigen::Matrix3d::Identity();
+  const Eigen::Vector3d axis = Eigen::Vector3d::Unit(closing);
+  const Eigen::Vector3d from = sideNormal(task.support), to = -Eigen::Vector3d::UnitZ();
+  const double angle = std::atan2(axis.dot(from.cross(to)), from.dot(to));
+  return Eigen::AngleAxisd(angle, axis).toRotationMatrix();
+}
+
+SimulatedLoop simulatedLoop(const PlanningScene& scene, const SupportTask& task, const CandidateSettings& settings) {
+  const VoxelMap& map = *scene.map;
+  // Scene frame S after the change: table at z = 0, box centre above the origin.
+  const Eigen::Matrix3d R = supportChangeRotation(task, scene.obb.extents);
+  const double height = std::abs((R * scene.obb.extents).z());
+  Pose3 T_S_B = Pose3::Identity();
+  T_S_B.linear() = R;
+  T_S_B.translation() = Eigen::Vector3d(0, 0, height / 2);
+  const Pose3 T_S_G = T_S_B * scene.obb.T_W_B.inverse() * map.T_W_G();
+
+  // The real camera's distance and elevation from the box centre now.
+  const Eigen::Vector3d offset = scene.T_W_camera.translation() - scene.obb.T_W_B.translation();
+  const double distance = offset.norm();
+  const double elevation = std::asin(std::clamp(offset.z() / std::max(distance, 1e-9), -1.0, 1.0));
+  const double radius = 0.5 * scene.obb.extents.norm();
+  if (distance <= radius)
+    throw InvalidInputError("simulatedLoop: the camera is " + std::to_string(distance) +
+                            " m from the box centre, inside the box's bounding sphere (" + std::to_string(radius) + " m)");
+  const Intrinsics intrinsics = virtualIntrinsics(distance, radius, map.voxelSize() / settings.rays_per_voxel);
+
+  SimulatedLoop loop;
+  const int views = std::max(1, int(std::lround(360.0 / settings.expected_push_deg)));
+  const Eigen::Vector3d centre_S(0, 0, height / 2);
+  const Pose3 T_G_S = T_S_G.inverse();
+  for (int k = 0; k < views; ++k) {
+    const double azimuth = 2 * M_PI * k / views;
+    const Eigen::Vector3d eye = centre_S + distance * Eigen::Vector3d(std::cos(elevation) * std::cos(azimuth),
+                                                                      std::cos(elevation) * std::sin(azimuth),
+                                                                      std::sin(elevation));
+    loop.views.push_back({T_G_S * lookAt(eye, centre_S), intrinsics});
+  }
+  // Table z_S >= 0 is free space: n = row z of R_S_G, d = t_S_G.z.
+  loop.table_plane_G << T_S_G.linear().row(2).transpose(), T_S_G.translation().z();
+  return loop;
+}
+
+std::vector<CandidateEvaluation> evaluateCandidates(const PlanningScene& scene, const PlanningPlugins& plugins,
+                                                    const CandidateSettings& settings) {
+  requireScene(scene, plugins);
+  const VoxelCounts counts = scene.map->counts();
+  const Eigen::Vector3d centre_of_mass = scene.map->solidCentroid();
+  // A grasp depends on the approach side only and a stance on the support
+  // side only: 6 + 6 plugin calls instead of 17 + 17.
+  std::map<ObbSide, Feasibility> grasps, stances;
+  const auto graspThrough = [&](ObbSide side) {
+    auto it = grasps.find(side);
+    if (it == grasps.end()) it = grasps.emplace(side, plugins.grasp->evaluate(*scene.model_W, scene.obb, side)).first;
+    return it->second;
+  };
+  const auto standOn = [&](ObbSide side) {
+    auto it = stances.find(side);
+    if (it == stances.end())
+      it = stances.emplace(side, plugins.stability->evaluate(*scene.model_W, scene.obb, side, centre_of_mass)).first;
+    return it->second;
+  };
+  // Two changes that leave the box in orientations differing only by a turn
+  // about the table normal that is a multiple of the view step see exactly the
+  // same set of rays (view k of one is view k + m of the other): their hits
+  // are shared. The 17 tasks need 6 ray casts instead of 17 (153 -> ~70 ms at
+  // 3 mm in aom-bench-planning).
+  struct CastOrientation {
+    Eigen::Matrix3d R;
+    ViewHits hits;
+  };
+  std::vector<CastOrientation> cast;
+  const int view_count = std::max(1, int(std::lround(360.0 / settings.expected_push_deg)));
+  const auto hitsFor = [&](const SupportTask& task, const SimulatedLoop& loop) {
+    const Eigen::Matrix3d R = supportChangeRotation(task, scene.obb.extents);
+    for (const CastOrientation& c : cast) {
+      const Eigen::Matrix3d delta = R * c.R.transpose();
+      if (std::abs(delta(2, 2) - 1.0) > 1e-9) continue;
+      const double steps = std::atan2(delta(1, 0), delta(0, 0)) / (2 * M_PI / view_count);
+      if (std::abs(steps - std::round(steps)) < 1e-6) return c.hits;
+    }
+    cast.push_back({R, castViews(*scene.map, loop.views, loop.table_plane_G)});
+    return cast.back().hits;
+  };
+  std::vector<CandidateEvaluation> result;
+  for (const SupportTask& task : candidateTasks()) {
+    CandidateEvaluation c;
+    TaskFactors& f = c.factors;
+    f.task = task;
+    const SimulatedLoop loop = simulatedLoop(scene, task, settings);
+    c.views = int(loop.views.size());
+    c.hits = hitsFor(task, loop);
+    f.overlap_voxels = c.hits.occupied;
+    f.new_surface_voxels = c.hits.ocplane;
+    f.occupied_voxels_total = counts.occupied;
+    f.ocplane_voxels_total = counts.ocplane;
+    f.quality = scene.quality;
+    f.grasp = graspThrough(task.approach);
+    f.stability = standOn(task.support);
+    f.pushability = pushability(scene.obb, task.support, settings.min_push_width);
+    f.motion = plugins.motion ? plugins.motion->estimateSupportChange({task, scene.obb})
+                              : MotionEstimate{true, 0.0, "no motion cost model: counted as reachable"};
+    c.theta = plugins.scorer->score(f);
+    result.push_back(std::move(c));
+  }
+  return result;
+}
+
+int bestCandidate(const std::vector<CandidateEvaluation>& candidates) {
+  int best = -1;
+  for (std::size_t i = 0; i < candidates.size(); ++i)
+    if (candidates[i].theta > 0 && (best < 0 || candidates[i].theta > candidates[std::size_t(best)].theta)) best = int(i);
+  return best;
+}
+
+TerminationDecision decideTermination(const std::vector<CandidateEvaluation>& candidates, const VoxelCounts& counts,
+                                      int loops_done, const TerminationSettings& settings) {
+  if (counts.ocplane < settings.min_ocplane_voxels)
+    return {true, "the model is complete: " + std::to_string(counts.ocplane) + " ocplane voxels left, fewer than " +
+                      std::to_string(settings.min_ocplane_voxels) + " (min_ocplane_voxels)"};
+  if (loops_done >= settings.max_loops)
+    return {true, "the loop limit is reached: " + std::to_string(loops_done) + " loops (max_loops)"};
+  if (bestCandidate(candidates) < 0)
+    return {true, "no candidate support change is valid: every Θ is 0 (" + std::to_string(counts.ocplane) +
+                      " ocplane voxels stay unseen)"};
+  return {false, ""};
+}
+
+void writeTasksCsvHeader(std::ostream& out) {
+  out << "loop,task,views,overlap_voxels,new_surface_voxels,occupied_total,ocplane_total,quality,grasp_feasible,"
+         "grasp_score,stability_feasible,stability_score,pushability_feasible,pushability_score,reachable,path_cost,"
+         "theta,notes\n";
+}
+
+void writeTasksCsvRows(std::ostream& out, int loop, const std::vector<CandidateEvaluation>& candidates) {
+  const auto quoted = [](std::string text) {
+    std::replace(text.begin(), text.end(), '"', '\'');
+    return "\"" + text + "\"";
+  };
+  const auto precision = out.precision(6);
+  for (const CandidateEvaluation& c : candidates) {
+    const TaskFactors& f = c.factors;
+    std::string notes;
+    for (const std::string* reason : {&f.grasp.reason, &f.stability.reason, &f.pushability.reason, &f.motion.reason})
+      if (!reason->empty()) notes += (notes.empty() ? "" : "; ") + *reason;
+    out << loop << ',' << f.task.name() << ',' << c.views << ',' << f.overlap_voxels << ',' << f.new_surface_voxels << ','
+        << f.occupied_voxels_total << ',' << f.ocplane_voxels_total << ',' << f.quality << ',' << f.grasp.feasible << ','
+        << f.grasp.score << ',' << f.stability.feasible << ',' << f.stability.score << ',' << f.pushability.feasible
+        << ',' << f.pushability.score << ',' << f.motion.reachable << ',' << f.motion.path_cost << ',' << c.theta << ','
+        << quoted(notes) << '\n';
+  }
+  out.precision(precision);
+}
+
+}  // namespace aom::planning

@@ -1,0 +1,194 @@
+#include "feasibility_support.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <iterator>
+#include <limits>
+#include <sstream>
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/convex_hull_2.h>
+
+namespace aom::feasibility {
+namespace {
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point2 = Kernel::Point_2;
+
+/// Distance from q to the segment [a, b].
+double segmentDistance(const Eigen::Vector2d& q, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const Eigen::Vector2d ab = b - a;
+  const double t = ab.squaredNorm() > 0 ? std::clamp((q - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+  return (a + t * ab - q).norm();
+}
+}  // namespace
+
+std::optional<std::string> unusableInput(const PointCloud& model_W, const Obb& obb) {
+  if (model_W.empty()) return "the model is empty (0 points); fuse at least one view before planning";
+  if (!obb.extents.allFinite() || obb.extents.minCoeff() <= 0.0)
+    return "the OBB has extents " + fmt(obb.extents.x()) + " x " + fmt(obb.extents.y()) + " x " +
+           fmt(obb.extents.z()) + " m; every edge must be finite and > 0 (compute the box of a non-flat model)";
+  if (!isRigid(obb.T_W_B, 1e-4)) return "the OBB pose is not a rigid transform; pass the box computeObb() returns";
+  for (const auto& p : model_W.xyz)
+    if (p.allFinite()) return std::nullopt;
+  return "none of the model's " + std::to_string(model_W.size()) + " points is finite (all NaN or infinite)";
+}
+
+BoxCloud toBoxFrame(const PointCloud& model_W, const Obb& obb) {
+  const Pose3 T_B_W = obb.T_W_B.inverse();
+  const Eigen::Matrix3d R_B_W = T_B_W.linear();
+  BoxCloud cloud;
+  cloud.points.reserve(model_W.size());
+  for (std::size_t i = 0; i < model_W.size(); ++i) {
+    if (!model_W.xyz[i].allFinite()) continue;
+    cloud.points.push_back(T_B_W * model_W.xyz[i].cast<double>());
+    if (!model_W.hasNormals()) continue;
+    const Eigen::Vector3d n = R_B_W * model_W.normals[i].cast<double>();
+    // A missing normal (zero or NaN) matches no direction.
+    cloud.normals.push_back(n.allFinite() && n.norm() > 1e-9 ? n.normalized() : Eigen::Vector3d::Zero());
+  }
+  return cloud;
+}
+
+int axisOf(ObbSide side) { return static_cast<int>(side) / 2; }
+double signOf(ObbSide side) { return static_cast<int>(side) % 2 == 0 ? 1.0 : -1.0; }
+std::pair<int, int> planeAxes(int axis) { return axis == 0 ? std::pair{1, 2} : axis == 1 ? std::pair{0, 2} : std::pair{0, 1}; }
+
+std::vector<Eigen::Vector2d> pointsNearSide(const BoxCloud& cloud, const Obb& obb, ObbSide side, double band,
+                                            std::vector<std::size_t>* indices) {
+  const int axis = axisOf(side);
+  const double plane = signOf(side) * obb.extents[axis] / 2;
+  const auto [u, v] = planeAxes(axis);
+  std::vector<Eigen::Vector2d> near;
+  for (std::size_t i = 0; i < cloud.points.size(); ++i) {
+    const Eigen::Vector3d& p = cloud.points[i];
+    if (std::abs(p[axis] - plane) > band) continue;
+    near.emplace_back(p[u], p[v]);
+    if (indices != nullptr) indices->push_back(i);
+  }
+  return near;
+}
+
+std::vector<Eigen::Vector2d> projectOntoSide(const BoxCloud& cloud, ObbSide side) {
+  const auto [u, v] = planeAxes(axisOf(side));
+  std::vector<Eigen::Vector2d> projected;
+  projected.reserve(cloud.points.size());
+  for (const auto& p : cloud.points) projected.emplace_back(p[u], p[v]);
+  return projected;
+}
+
+Hull convexHull(const std::vector<Eigen::Vector2d>& points) {
+  std::vector<Point2> input;
+  input.reserve(points.size());
+  for (const auto& p : points) input.emplace_back(p.x(), p.y());
+  std::vector<Point2> out;
+  CGAL::convex_hull_2(input.begin(), input.end(), std::back_inserter(out));  // counter-clockwise
+  Hull hull;
+  for (const auto& p : out) hull.vertices.emplace_back(p.x(), p.y());
+  const std::size_t n = hull.vertices.size();
+  for (std::size_t i = 0; n >= 3 && i < n; ++i) {
+    const Eigen::Vector2d& a = hull.vertices[i];
+    const Eigen::Vector2d& b = hull.vertices[(i + 1) % n];
+    hull.area += 0.5 * (a.x() * b.y() - b.x() * a.y());
+  }
+  return hull;
+}
+
+double signedMargin(const Hull& hull, const Eigen::Vector2d& q) {
+  const std::size_t n = hull.vertices.size();
+  if (n == 0) return -std::numeric_limits<double>::infinity();
+  double boundary = std::numeric_limits<double>::infinity();
+  bool inside = n >= 3;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d& a = hull.vertices[i];
+    const Eigen::Vector2d& b = hull.vertices[(i + 1) % n];
+    boundary = std::min(boundary, segmentDistance(q, a, b));
+    const Eigen::Vector2d ab = b - a, aq = q - a;
+    if (ab.x() * aq.y() - ab.y() * aq.x() < 0) inside = false;  // right of a CCW edge: outside
+  }
+  return inside ? boundary : -boundary;
+}
+
+double marginScore(const Hull& hull, double margin) {
+  if (hull.degenerate() || margin <= 0) return 0.0;
+  return std::clamp(margin / (0.5 * std::sqrt(hull.area)), 0.0, 1.0);
+}
+
+bool standsOnTableNow(const Obb& obb, ObbSide side, double table_tolerance) {
+  const Eigen::Vector3d normal_W = obb.T_W_B.linear() * sideNormal(side);
+  const Eigen::Vector3d centre_W = obb.T_W_B * (sideNormal(side) * obb.extents[axisOf(side)] / 2);
+  return normal_W.z() < -std::cos(25.0 * M_PI / 180.0) && std::abs(centre_W.z()) <= table_tolerance;
+}
+
+bool interiorObserved(const std::vector<Eigen::Vector2d>& near_side, const Obb& obb, ObbSide side) {
+  const auto [u, v] = planeAxes(axisOf(side));
+  const Eigen::Vector2d half(obb.extents[u] / 2, obb.extents[v] / 2);
+  const double inset = 0.25 * std::min(obb.extents[u], obb.extents[v]);
+  std::size_t inside = 0;
+  for (const auto& p : near_side)
+    if (half.x() - std::abs(p.x()) > inset && half.y() - std::abs(p.y()) > inset) ++inside;
+  // A tenth, not one point: a few mixed pixels at depth edges land anywhere.
+  return !near_side.empty() && inside >= 0.1 * double(near_side.size());
+}
+
+void HiddenSupportRule::declare(ParamSchema& s) {
+  s.choice("hidden_support", "footprint", {"footprint", "refuse"},
+           "the side the object stands on now is hidden by the table (only the walls' lower rows are seen): "
+           "'footprint' takes the hull of the whole model projected onto it as its support polygon (the object "
+           "stands there now), 'refuse' judges only the points seen near it");
+  s.real("table_tolerance", 0.015, "m",
+         "a side stands on the table now when its plane is this close to z = 0 of W (segmenters crop the lowest "
+         "5-10 mm: Kinect noise lifts table points) and its normal points down within 25 deg")
+      .range(0.0, 0.1);
+}
+
+HiddenSupportRule HiddenSupportRule::read(const Params& params) {
+  return {params.text("hidden_support") == "footprint", params.real("table_tolerance")};
+}
+
+bool HiddenSupportRule::applies(const std::vector<Eigen::Vector2d>& near_side, const Obb& obb, ObbSide side) const {
+  return use_footprint && standsOnTableNow(obb, side, table_tolerance) && !interiorObserved(near_side, obb, side);
+}
+
+Feasibility judgeStance(const BoxCloud& cloud, const Obb& obb, ObbSide side, const Eigen::Vector3d& point_B,
+                        const StanceRule& rule, const HiddenSupportRule& hidden) {
+  const std::string S2 = toString(side);
+  std::vector<Eigen::Vector2d> polygon = pointsNearSide(cloud, obb, side, rule.band);
+  std::string source = std::to_string(polygon.size()) + " points within " + rule.band_key + " " + fmt(rule.band) +
+                       " m of " + S2;
+  if (hidden.applies(polygon, obb, side)) {
+    source = "the footprint of all " + std::to_string(cloud.points.size()) + " points (" + S2 +
+             " stands on the table now and hides its inside; " + source + ")";
+    polygon = projectOntoSide(cloud, side);
+  }
+  if (polygon.size() < rule.min_points)
+    return {false, 0.0, source + "; a support polygon needs " + rule.points_key + " " +
+                            std::to_string(rule.min_points) + " (the side is a point, edge or tip, or was not seen)"};
+  const Hull hull = convexHull(polygon);
+  if (hull.degenerate() || hull.area < rule.min_area) {
+    const std::string needed = rule.min_area > 0 ? fmt(rule.min_area, 5) + " m^2 (min_area)" : "an area";
+    return {false, 0.0, "the hull of " + source + " covers " + fmt(hull.area, 5) + " m^2; at least " + needed +
+                            " is needed to stand on " + S2 + ": it is an edge, a tip or unseen"};
+  }
+  const auto [u, v] = planeAxes(axisOf(side));
+  const double margin = signedMargin(hull, Eigen::Vector2d(point_B[u], point_B[v]));
+  if (margin < rule.min_margin) {
+    const std::string needed =
+        rule.min_margin > 0 ? "at least " + fmt(rule.min_margin) + " m inside (min_margin)" : "inside";
+    return {false, 0.0, std::string(rule.point_name) + " projects " + fmt(std::abs(margin)) + " m " +
+                            (margin < 0 ? "outside" : "inside") + " the hull of " + source + "; it must lie " +
+                            needed + ", else the object tips over"};
+  }
+  return {true, marginScore(hull, margin),
+          std::string(rule.point_name) + " " + fmt(margin) + " m inside the hull of " + source + " (" +
+              fmt(hull.area, 5) + " m^2)"};
+}
+
+std::string fmt(double value, int precision) {
+  std::ostringstream out;
+  out.setf(std::ios::fixed);
+  out.precision(precision);
+  out << value;
+  return out.str();
+}
+
+}  // namespace aom::feasibility

@@ -1,0 +1,190 @@
+// cgal_poisson: CGAL's Poisson surface reconstruction (Kazhdan et al. 2006,
+// CGAL's Delaunay-refinement variant). The implicit function needs oriented
+// normals: the cloud's own when present (the model's normals point outwards,
+// oriented towards the cameras), else jet-fitted normals oriented by CGAL's
+// minimum spanning tree. The level set is meshed with Manifold_tag, so the
+// result is closed; vertex colours are those of the nearest input point.
+//
+// Where the points leave a side unseen (a single view, an unvisited bottom),
+// Poisson closes the gap with an invented bulge, centimetres from any point.
+// Faces with a vertex farther than trim_distance from every point are
+// removed: the mesh is then open there rather than wrong. A cloud covering
+// the object stays closed (its vertices lie within a spacing of the points);
+// trim_distance 0 always keeps the closed surface.
+#include <cmath>
+#include <utility>
+#include <vector>
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/IO/facets_in_complex_2_to_triangle_mesh.h>
+#include <CGAL/Implicit_surface_3.h>
+#include <CGAL/Poisson_reconstruction_function.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/Surface_mesh_default_triangulation_3.h>
+#include <CGAL/compute_average_spacing.h>
+#include <CGAL/jet_estimate_normals.h>
+#include <CGAL/make_surface_mesh.h>
+#include <CGAL/mst_orient_normals.h>
+#include <CGAL/property_map.h>
+
+#include <aom/mesher.hpp>
+
+#include "mesher_support.hpp"
+
+namespace aom::meshers {
+namespace {
+
+using K = CGAL::Epick;
+using PointNormal = std::pair<K::Point_3, K::Vector_3>;
+using PointMap = CGAL::First_of_pair_property_map<PointNormal>;
+using NormalMap = CGAL::Second_of_pair_property_map<PointNormal>;
+using Function = CGAL::Poisson_reconstruction_function<K>;
+using Tr = CGAL::Surface_mesher::Surface_mesh_default_triangulation_3_generator<K>::Type;
+using C2t3 = CGAL::Surface_mesh_complex_2_in_triangulation_3<Tr>;
+using Surface = CGAL::Implicit_surface_3<K, Function>;
+using Mesh = CGAL::Surface_mesh<K::Point_3>;
+
+constexpr std::size_t kMinPoints = 10;  // below this the Poisson system is meaningless
+
+struct Settings {
+  double spacing_factor = 1.0, sm_angle = 20.0, sm_radius = 30.0, sm_distance = 0.375;
+  int neighbours = 18;
+  bool use_input_normals = true;
+  double trim_distance = 0.01;
+};
+
+class CgalPoisson final : public Mesher {
+ public:
+  static constexpr const char* kSummary = "CGAL Poisson surface reconstruction: closed where the points cover the object, colours from the nearest point";
+
+  static ParamSchema parameters() {
+    ParamSchema s;
+    s.real("spacing_factor", 1.0, "", "Poisson size parameter in units of the average spacing (6 nearest); smaller = finer and slower")
+        .range(0.1, 10.0);
+    s.real("sm_angle", 20.0, "deg", "lower bound of the output triangles' angles (CGAL's mesher terminates up to 30)")
+        .range(1.0, 30.0);
+    s.real("sm_radius", 30.0, "", "upper bound of the surface Delaunay balls' radius, in Poisson spacings (spacing_factor x average spacing)").range(0.1, 1000.0);
+    s.real("sm_distance", 0.375, "", "upper bound of the distance from a triangle to the surface, in Poisson spacings")
+        .range(0.01, 10.0);
+    s.integer("normal_neighbours", 18, "", "neighbours for jet normal fitting and MST orientation (clouds without normals)")
+        .range(4, 200);
+    s.flag("use_input_normals", true, "use the cloud's normals when it has them (else always estimate)");
+    s.real("trim_distance", 0.01, "m", "remove faces with a vertex farther than this from every point (invented surface); 0 keeps all")
+        .range(0.0, 1.0);
+    return s;
+  }
+
+ protected:
+  void onConfigure(const Params& params, Context&) override {
+    settings_ = {params.real("spacing_factor"), params.real("sm_angle"),           params.real("sm_radius"),
+                 params.real("sm_distance"),    int(params.integer("normal_neighbours")), params.flag("use_input_normals"),
+                 params.real("trim_distance")};
+  }
+
+  TriangleMesh doReconstruct(const PointCloud& cloud) override {
+    seedCgalRandom(context());
+    std::vector<PointNormal> points = orientedPoints(cloud);
+    const double spacing = CGAL::compute_average_spacing<CGAL::Sequential_tag>(
+                               points, 6, CGAL::parameters::point_map(PointMap())) * settings_.spacing_factor;
+    Mesh mesh = poisson(points, spacing);
+    TriangleMesh out = toMesh(mesh);
+    if (signedVolume(out) < 0.0)  // inward normals (MST's guess) wind the faces inwards
+      for (auto& f : out.faces) std::swap(f[1], f[2]);
+    const std::vector<Nearest> nearest = nearestPoints(out.vertices, cloud);
+    if (cloud.hasColors())
+      for (const Nearest& n : nearest) out.colors.push_back(cloud.rgb[n.index]);
+    if (settings_.trim_distance > 0.0) trim(out, nearest);
+    canonicalOrder(out);
+    log().debug("cgal_poisson: " + std::to_string(points.size()) + " points, spacing " + std::to_string(spacing) +
+                " m -> " + std::to_string(out.vertices.size()) + " vertices, " + std::to_string(out.faces.size()) + " faces");
+    return out;
+  }
+
+ private:
+  std::vector<PointNormal> orientedPoints(const PointCloud& cloud) const {
+    const bool given = cloud.hasNormals() && settings_.use_input_normals;
+    const std::vector<std::size_t> kept = finitePoints(cloud, given);
+    const std::size_t minimum = given ? kMinPoints : std::max<std::size_t>(kMinPoints, std::size_t(settings_.neighbours) + 1);
+    requirePoints(kept.size(), cloud.size(), minimum, context(),
+                  given ? "Poisson reconstruction" : "Poisson reconstruction with normal_neighbours for the normals");
+    std::vector<PointNormal> points;
+    points.reserve(kept.size());
+    for (const std::size_t i : kept) {
+      const Eigen::Vector3f& p = cloud.xyz[i];
+      const Eigen::Vector3f n = given ? cloud.normals[i].normalized() : Eigen::Vector3f::UnitZ();
+      points.emplace_back(K::Point_3(p.x(), p.y(), p.z()), K::Vector_3(n.x(), n.y(), n.z()));
+    }
+    if (!given) estimateNormals(points);
+    return points;
+  }
+
+  void estimateNormals(std::vector<PointNormal>& points) const {
+    const auto np = CGAL::parameters::point_map(PointMap()).normal_map(NormalMap());
+    CGAL::jet_estimate_normals<CGAL::Sequential_tag>(points, unsigned(settings_.neighbours), np);
+    // The MST starts at the topmost point with its normal up, so a closed model comes out outwards.
+    const auto unoriented = CGAL::mst_orient_normals(points, unsigned(settings_.neighbours), np);
+    const auto dropped = std::size_t(points.end() - unoriented);
+    points.erase(unoriented, points.end());
+    if (dropped) log().debug("cgal_poisson: " + std::to_string(dropped) + " points without an oriented normal dropped");
+    requirePoints(points.size(), points.size() + dropped, kMinPoints, context(), "points with oriented normals");
+  }
+
+  void trim(TriangleMesh& mesh, const std::vector<Nearest>& nearest) const {
+    const std::size_t total = mesh.faces.size(), removed = trimFarFaces(mesh, nearest, settings_.trim_distance);
+    if (mesh.faces.empty())
+      throw Error(detail::who(context()) + ": every one of " + std::to_string(total) + " faces lies farther than trim_distance " +
+                  std::to_string(settings_.trim_distance) + " m from the points; raise trim_distance or set it to 0");
+    if (removed != 0)
+      log().warn("cgal_poisson: removed " + std::to_string(removed) + " of " + std::to_string(total) +
+                 " faces farther than trim_distance from the points (unseen sides); the mesh is open there (" +
+                 std::to_string(openEdges(mesh)) + " boundary edges)");
+  }
+
+  // CGAL's poisson_surface_reconstruction_delaunay, with Manifold_tag so that the result is closed.
+  Mesh poisson(const std::vector<PointNormal>& points, double spacing) const {
+    Function function(points.begin(), points.end(), PointMap(), NormalMap());
+    if (!function.compute_implicit_function())
+      throw Error(detail::who(context()) + ": the Poisson solver failed on " + std::to_string(points.size()) +
+                  " points; check that the normals are oriented consistently (outwards)");
+    const K::Sphere_3 bounds = function.bounding_sphere();
+    const double radius = 5.0 * std::sqrt(bounds.squared_radius());
+    const double dichotomy = settings_.sm_distance * spacing / 1000.0;
+    const Surface surface(function, K::Sphere_3(function.get_inner_point(), radius * radius), dichotomy / radius);
+    const CGAL::Surface_mesh_default_criteria_3<Tr> criteria(settings_.sm_angle, settings_.sm_radius * spacing,
+                                                             settings_.sm_distance * spacing);
+    Tr triangulation;
+    C2t3 complex(triangulation);
+    CGAL::make_surface_mesh(complex, surface, criteria, CGAL::Manifold_tag());
+    Mesh mesh;
+    if (triangulation.number_of_vertices() > 0) CGAL::facets_in_complex_2_to_triangle_mesh(complex, mesh);
+    if (mesh.number_of_faces() == 0)
+      throw Error(detail::who(context()) + ": the Poisson level set has no surface inside the bounds (" +
+                  std::to_string(points.size()) + " points); the cloud may be too sparse or flat to enclose a volume");
+    return mesh;
+  }
+
+  static TriangleMesh toMesh(const Mesh& mesh) {
+    TriangleMesh out;
+    std::vector<std::int32_t> index(mesh.number_of_vertices() + mesh.number_of_removed_vertices(), -1);
+    for (const auto v : mesh.vertices()) {
+      index[std::size_t(v)] = std::int32_t(out.vertices.size());
+      const K::Point_3& p = mesh.point(v);
+      out.vertices.emplace_back(float(p.x()), float(p.y()), float(p.z()));
+    }
+    for (const auto f : mesh.faces()) {
+      std::array<std::int32_t, 3> face{};
+      int k = 0;
+      for (const auto v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) face[std::size_t(k++ % 3)] = index[std::size_t(v)];
+      out.faces.push_back(face);
+    }
+    return out;
+  }
+
+  Settings settings_;
+};
+
+}  // namespace
+
+AOM_PLUGIN(mesher, CgalPoisson, "cgal_poisson")
+
+}  // namespace aom::meshers

@@ -12,6 +12,7 @@
 #include "aom/core/run_log.hpp"
 #include "aom/evaluation/metrics.hpp"
 #include "aom/pipeline/pipeline.hpp"
+#include "aom/report/report.hpp"
 
 namespace aom::app {
 namespace {
@@ -131,6 +132,13 @@ int runModelling(const core::ResolvedConfig& config, core::InstanceSet& instance
   const double compute_s = wall_s - deviceSeconds(instances.timings(), config);
   const std::string metrics = (std::filesystem::path(run_directory) / "metrics.json").string();
   writeMetrics(metrics, result, truth, instances.timings(), wall_s, compute_s);
+  if (!result.loops.empty() && !result.model_M.empty()) {
+    // The last loop's OBB is in the table frame at the end; the model in M.
+    Obb obb_M = result.loops.back().obb;
+    obb_M.T_W_B = result.T_W_M.inverse() * obb_M.T_W_B;
+    report::writeModelViews(run_directory, result.model_M, obb_M);
+  }
+  report::writeReportHtml(run_directory);
   log.info(std::string(result.complete ? "complete" : "incomplete") + " model of " +
            std::to_string(result.model_M.size()) + " points after " + std::to_string(result.loops.size()) +
            " loops; wall " + std::to_string(int(wall_s)) + " s, compute " + std::to_string(int(compute_s)) +

@@ -5,5 +5,5 @@
 find_package(Ceres 2.1 REQUIRED)
 
 aom_add_plugin(aom_loop_optimizers
-  SOURCES loop_support.cpp virtual_mate.cpp pose_graph.cpp
+  SOURCES loop_support.cpp virtual_mate.cpp pose_graph.cpp chained.cpp
   LINK_LIBRARIES Eigen3::Eigen Ceres::ceres)

@@ -86,6 +86,17 @@ TEST_P(GoodConfig, ValidatesWithExitZero) {
 INSTANTIATE_TEST_SUITE_P(Corpus, GoodConfig, ::testing::ValuesIn(corpusFiles("tests/configs/good")),
                          [](const auto& info) { return fs::path(info.param).stem().string(); });
 
+// Every shipped config (configs/*.yaml: the default, its variants, one per object) validates.
+class ShippedConfig : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ShippedConfig, ValidatesWithExitZero) {
+  const auto result = test::runAom("validate configs/" + GetParam());
+  EXPECT_EQ(result.exit_code, 0) << result.err;
+}
+
+INSTANTIATE_TEST_SUITE_P(Configs, ShippedConfig, ::testing::ValuesIn(corpusFiles("configs")),
+                         [](const auto& info) { return fs::path(info.param).stem().string(); });
+
 TEST(DefaultConfig, ValidatesAndFillsEveryDefault) {
   const auto result = test::runAom("validate configs/default.yaml");
   EXPECT_EQ(result.exit_code, 0) << result.err;

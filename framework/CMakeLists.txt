@@ -3,6 +3,7 @@
 find_package(yaml-cpp REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 
 add_library(aom_framework STATIC
@@ -43,7 +44,8 @@ add_executable(aom
   app/commands.cpp
   app/sim_preview.cpp
   app/modelling_run.cpp
+  app/run_evaluation.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_config.cpp)
 target_include_directories(aom PRIVATE app)
-target_link_libraries(aom PRIVATE aom::framework aom_pipeline aom_evaluation aom_report CLI11::CLI11 opencv_core opencv_imgproc opencv_imgcodecs)
+target_link_libraries(aom PRIVATE aom::framework aom_pipeline aom_evaluation aom_report nlohmann_json::nlohmann_json CLI11::CLI11 opencv_core opencv_imgproc opencv_imgcodecs)
 install(TARGETS aom RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT host)

@@ -6,6 +6,7 @@
 #include <aom/version.hpp>
 
 #include "commands.hpp"
+#include "run_evaluation.hpp"
 
 namespace {
 
@@ -50,6 +51,11 @@ int main(int argc, char** argv) {
   preview->add_option("--out", preview_out, "folder for rgb.png, depth.png, cloud.ply")->required();
   preview->add_option("--pushes", preview_pushes, "also after each of N pushes")->check(CLI::Range(0, 1000));
 
+  std::string eval_folder;
+  auto* eval = app.add_subcommand("eval", "evaluate a simulated run folder against the world's ground truth");
+  eval->add_option("RUN_DIR", eval_folder, "the run folder (holds config.yaml, model.ply, poses.csv, truth_poses.csv)")
+      ->required();
+
   std::string plugin_name;
   std::vector<std::string> plugin_paths;
   auto* plugins = app.add_subcommand("plugins", "list plugins, or print one plugin's parameter table");
@@ -76,6 +82,7 @@ int main(int argc, char** argv) {
                                   dry_run);
     }
     if (*validate) return aom::app::validateCommand(validate_options);
+    if (*eval) return aom::app::evalCommand(eval_folder);
     if (*preview) return aom::app::simPreviewCommand(preview_options, preview_out, preview_pushes);
     if (*plugins) return aom::app::pluginsCommand(plugin_name, plugin_paths);
   } catch (const std::exception& e) {

@@ -4,6 +4,9 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
 
 #include <aom/world.hpp>
 
@@ -13,28 +16,33 @@
 #include "aom/evaluation/metrics.hpp"
 #include "aom/pipeline/pipeline.hpp"
 #include "aom/report/report.hpp"
+#include "run_evaluation.hpp"
 
 namespace aom::app {
 namespace {
+namespace fs = std::filesystem;
 
-/// Host-side evaluation: the true object pose whenever the pipeline keeps a
-/// frame. Nothing flows back into the pipeline.
-class TruthRecorder final : public pipeline::Observer {
+/// Host-side bookkeeping while the pipeline runs: the true object pose when
+/// a frame is kept (simulated worlds only) and the estimated poses, appended
+/// to truth_poses.csv and poses.csv after every loop. Nothing flows back.
+class RunRecorder final : public pipeline::Observer {
  public:
-  explicit TruthRecorder(const GroundTruth* truth) : truth_(truth) {}
+  RunRecorder(const GroundTruth* truth, std::string folder) : truth_(truth), folder_(std::move(folder)) {}
   void onFrameKept(const pipeline::FrameRecord& frame) override {
-    if (truth_ != nullptr) poses_[{frame.loop, frame.index}] = truth_->objectPose();
+    if (truth_ != nullptr) pending_truth_.push_back({frame.loop, frame.index, truth_->objectPose()});
   }
-  const GroundTruth* truth() const { return truth_; }
-  /// True T_W_O when the frame was taken.
-  const Pose3* poseAt(int loop, int index) const {
-    const auto it = poses_.find({loop, index});
-    return it == poses_.end() ? nullptr : &it->second;
+  void onLoopDone(const pipeline::LoopRecord& loop) override {
+    std::vector<FramePose> estimated;
+    for (const auto& frame : loop.frames) estimated.push_back({frame.loop, frame.index, loop.T_M_L * frame.T_L});
+    appendPoses((fs::path(folder_) / "poses.csv").string(), estimated);
+    if (truth_ != nullptr) appendPoses((fs::path(folder_) / "truth_poses.csv").string(), pending_truth_);
+    pending_truth_.clear();
   }
 
  private:
   const GroundTruth* truth_;
-  std::map<std::pair<int, int>, Pose3> poses_;
+  std::string folder_;
+  std::vector<FramePose> pending_truth_;
 };
 
 /// Physics and rendering: the simulated devices' own time, not the method's.
@@ -49,67 +57,27 @@ double deviceSeconds(const core::TimingTotals& timings, const core::ResolvedConf
   return total;
 }
 
-struct FrameError {
-  int loop, index;
-  evaluation::PoseErrors error;
-};
-
-std::vector<FrameError> frameErrors(const pipeline::Result& result, const TruthRecorder& truth) {
-  std::vector<FrameError> errors;
-  const Pose3* first = truth.poseAt(0, 0);
-  if (first == nullptr) return errors;
-  for (const auto& loop : result.loops)
-    for (const auto& frame : loop.frames)
-      if (const Pose3* at = truth.poseAt(frame.loop, frame.index)) {
-        // T_M_j maps frame j's table-frame points into the model frame (frame 0's).
-        const Pose3 truth_M_j = *first * at->inverse();
-        errors.push_back({frame.loop, frame.index, evaluation::poseError(loop.T_M_L * frame.T_L, truth_M_j)});
-      }
-  return errors;
-}
-
-void writeMetrics(const std::string& path, const pipeline::Result& result, const TruthRecorder& truth,
-                  const core::TimingTotals& timings, double wall_s, double compute_s) {
-  std::ofstream out(path);
-  out << std::setprecision(6) << "{\n";
+nlohmann::json runMetrics(const pipeline::Result& result, const core::TimingTotals& timings, double wall_s,
+                          double compute_s) {
+  nlohmann::json m;
   std::size_t frames = 0;
   for (const auto& loop : result.loops) frames += loop.frames.size();
-  out << "  \"loops\": " << result.loops.size() << ",\n  \"frames\": " << frames << ",\n  \"complete\": "
-      << (result.complete ? "true" : "false") << ",\n  \"stop_reason\": \"" << result.stop_reason << "\",\n"
-      << "  \"ocplane_fraction\": " << result.ocplane_fraction << ",\n  \"model_points\": " << result.model_M.size()
-      << ",\n  \"wall_s\": " << wall_s << ",\n  \"compute_s\": " << compute_s << ",\n";
-  out << "  \"loop_closure\": [";
-  for (std::size_t i = 0; i < result.loops.size(); ++i) {
-    const auto& l = result.loops[i];
-    out << (i ? ", " : "") << "{\"loop\": " << l.loop + 1 << ", \"before_deg\": " << l.closure_before_deg
-        << ", \"before_mm\": " << l.closure_before_mm << ", \"after_deg\": " << l.closure_after_deg
-        << ", \"after_mm\": " << l.closure_after_mm << "}";
-  }
-  out << "],\n";
-  if (truth.truth() != nullptr && truth.poseAt(0, 0) != nullptr && !result.model_M.empty()) {
-    TriangleMesh mesh = truth.truth()->objectMesh();
-    for (auto& v : mesh.vertices) v = (*truth.poseAt(0, 0) * v.cast<double>()).cast<float>();
-    const evaluation::SurfaceMetrics m = evaluation::compareToTruth(result.model_M, mesh);
-    out << "  \"accuracy_mm\": " << m.accuracy_mean_mm << ",\n  \"accuracy_p95_mm\": " << m.accuracy_p95_mm
-        << ",\n  \"chamfer_mm\": " << m.chamfer_mm << ",\n";
-    for (const auto& [tau, value] : m.completeness)
-      out << "  \"completeness_" << int(tau) << "mm\": " << value << ",\n  \"precision_" << int(tau)
-          << "mm\": " << m.precision.at(tau) << ",\n  \"fscore_" << int(tau) << "mm\": " << m.fscore.at(tau) << ",\n";
-    const auto errors = frameErrors(result, truth);
-    out << "  \"frame_errors\": [";
-    for (std::size_t i = 0; i < errors.size(); ++i)
-      out << (i ? ", " : "") << "{\"loop\": " << errors[i].loop + 1 << ", \"frame\": " << errors[i].index
-          << ", \"rotation_deg\": " << errors[i].error.rotation_deg
-          << ", \"translation_mm\": " << errors[i].error.translation_mm << "}";
-    out << "],\n";
-  }
-  out << "  \"stage_seconds\": {";
-  bool first = true;
-  for (const auto& [key, entry] : timings.entries) {
-    out << (first ? "" : ", ") << "\"" << key.first << "." << key.second << "\": " << entry.seconds;
-    first = false;
-  }
-  out << "}\n}\n";
+  m["loops"] = result.loops.size();
+  m["frames"] = frames;
+  m["complete"] = result.complete;
+  m["stop_reason"] = result.stop_reason;
+  m["ocplane_fraction"] = result.ocplane_fraction;
+  m["model_points"] = result.model_M.size();
+  m["wall_s"] = wall_s;
+  m["compute_s"] = compute_s;
+  for (const auto& l : result.loops)
+    m["loop_closure"].push_back({{"loop", l.loop + 1},
+                                 {"before_deg", l.closure_before_deg},
+                                 {"before_mm", l.closure_before_mm},
+                                 {"after_deg", l.closure_after_deg},
+                                 {"after_mm", l.closure_after_mm}});
+  for (const auto& [key, entry] : timings.entries) m["stage_seconds"][key.first + "." + key.second] = entry.seconds;
+  return m;
 }
 
 }  // namespace
@@ -125,13 +93,16 @@ int runModelling(const core::ResolvedConfig& config, core::InstanceSet& instance
     return 1;
   }
   const World* world = instances.get<World>("world");
-  TruthRecorder truth(world != nullptr ? GroundTruthAccess::of(*world) : nullptr);
-  pipeline::Pipeline modelling(plugins, pipeline::settingsFrom(config.pipeline), log, run_directory, &truth);
+  const GroundTruth* truth = world != nullptr ? GroundTruthAccess::of(*world) : nullptr;
+  RunRecorder recorder(truth, run_directory);
+  pipeline::Pipeline modelling(plugins, pipeline::settingsFrom(config.pipeline), log, run_directory, &recorder);
   const pipeline::Result result = modelling.run();
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const double compute_s = wall_s - deviceSeconds(instances.timings(), config);
-  const std::string metrics = (std::filesystem::path(run_directory) / "metrics.json").string();
-  writeMetrics(metrics, result, truth, instances.timings(), wall_s, compute_s);
+  nlohmann::json metrics = runMetrics(result, instances.timings(), wall_s, compute_s);
+  if (truth != nullptr) metrics.update(evaluateAgainstTruth(run_directory, truth->objectMesh()));
+  const std::string metrics_path = (fs::path(run_directory) / "metrics.json").string();
+  std::ofstream(metrics_path) << std::setw(2) << metrics << "\n";
   if (!result.loops.empty() && !result.model_M.empty()) {
     // The last loop's OBB is in the table frame at the end; the model in M.
     Obb obb_M = result.loops.back().obb;
@@ -139,10 +110,14 @@ int runModelling(const core::ResolvedConfig& config, core::InstanceSet& instance
     report::writeModelViews(run_directory, result.model_M, obb_M);
   }
   report::writeReportHtml(run_directory);
-  log.info(std::string(result.complete ? "complete" : "incomplete") + " model of " +
-           std::to_string(result.model_M.size()) + " points after " + std::to_string(result.loops.size()) +
-           " loops; wall " + std::to_string(int(wall_s)) + " s, compute " + std::to_string(int(compute_s)) +
-           " s; metrics in " + metrics);
+  std::string summary = std::string(result.complete ? "complete" : "incomplete") + " model of " +
+                        std::to_string(result.model_M.size()) + " points after " + std::to_string(result.loops.size()) +
+                        " loops; wall " + std::to_string(int(wall_s)) + " s, compute " + std::to_string(int(compute_s)) + " s";
+  if (metrics.contains("completeness_3mm"))
+    summary += "; completeness " + std::to_string(metrics["completeness_3mm"].get<double>()) + " and F-score " +
+               std::to_string(metrics["fscore_3mm"].get<double>()) + " at 3 mm, accuracy " +
+               std::to_string(metrics["accuracy_mm"].get<double>()) + " mm";
+  log.info(summary + "; report: " + (fs::path(run_directory) / "report.html").string());
   return 0;
 }
 

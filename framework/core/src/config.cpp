@@ -363,8 +363,11 @@ std::string ResolvedConfig::toYaml() const {
   out << YAML::Key << "seed" << YAML::Value << seed;
   out << YAML::Key << "run" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "name" << YAML::Value
       << run_name << YAML::Key << "root" << YAML::Value << run_root << YAML::EndMap;
-  out << YAML::Key << "plugin_paths" << YAML::Value << YAML::BeginSeq;
-  for (const auto& path : plugin_paths) out << path.folder.string();
+  out << YAML::Key << "plugin_paths" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  // Only folders that exist: the default search paths are searched again
+  // anyway, and a missing one would make this file invalid to re-read.
+  for (const auto& path : plugin_paths)
+    if (fs::is_directory(path.folder)) out << path.folder.string();
   out << YAML::EndSeq;
   const auto emitParams = [&](const ParamSchema& schema, const Params& params) {
     for (const auto& spec : schema.specs()) {

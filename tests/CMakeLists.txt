@@ -94,7 +94,7 @@ if(TARGET aom_sim_core)
     perception/registration_test.cpp
     perception/loop_optimizer_test.cpp
     perception/model_test.cpp)
-  target_include_directories(aom_perception_tests PRIVATE sim perception)
+  target_include_directories(aom_perception_tests PRIVATE sim perception support)
   foreach(plugin_target aom_table_cluster aom_opencv_features aom_registration aom_loop_optimizers)
     if(TARGET ${plugin_target})
       add_dependencies(aom_perception_tests ${plugin_target})
@@ -117,7 +117,7 @@ if(TARGET aom_sim_core AND TARGET aom_planning)
   if(planning_test_sources)
     aom_test(aom_planning_tests DEPENDS aom_sim SOURCES
       sim/sim_host.cpp perception/perception_support.cpp ${planning_test_sources})
-    target_include_directories(aom_planning_tests PRIVATE sim perception planning)
+    target_include_directories(aom_planning_tests PRIVATE sim perception planning support)
     target_link_libraries(aom_planning_tests PRIVATE aom_planning aom_perception aom_sim_core)
     foreach(plugin_target aom_table_cluster aom_feasibility aom_push_planners aom_task_scorers)
       if(TARGET ${plugin_target})
@@ -139,3 +139,4 @@ if(TARGET aom_evaluation)
     add_dependencies(aom_evaluation_tests aom_meshers)
   endif()
 endif()
+

@@ -22,7 +22,7 @@ if(TARGET aom_sim_core AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/perception_bench.c
   add_executable(aom-bench-perception perception_bench.cpp
     ${PROJECT_SOURCE_DIR}/tests/sim/sim_host.cpp ${PROJECT_SOURCE_DIR}/tests/perception/perception_support.cpp)
   target_include_directories(aom-bench-perception PRIVATE ${PROJECT_SOURCE_DIR}/tests/sim
-    ${PROJECT_SOURCE_DIR}/tests/perception ${PCL_INCLUDE_DIRS})
+    ${PROJECT_SOURCE_DIR}/tests/perception ${PROJECT_SOURCE_DIR}/tests/support ${PCL_INCLUDE_DIRS})
   target_compile_definitions(aom-bench-perception PRIVATE ${PCL_DEFINITIONS} AOM_PLUGIN_DIR="${AOM_PLUGIN_OUTPUT_DIRECTORY}")
   target_link_libraries(aom-bench-perception PRIVATE aom::framework ${PCL_LIBRARIES} Open3D::Open3D)
   foreach(plugin_target aom_sim aom_table_cluster aom_opencv_features aom_registration)

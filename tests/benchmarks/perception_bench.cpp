@@ -23,10 +23,8 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
 #include <functional>
 #include <iostream>
 #include <memory>
@@ -46,13 +44,11 @@
 #include <aom/registration.hpp>
 #include <aom/segmenter.hpp>
 
-#include "aom/core/config.hpp"
-#include "aom/core/instances.hpp"
 #include "perception_support.hpp"
+#include "plugin_host.hpp"
 
 namespace aom::bench {
 namespace {
-namespace fs = std::filesystem;
 using test::TruthFrame;
 
 // --- measuring ----------------------------------------------------------------
@@ -102,49 +98,20 @@ std::string runSingleThreaded() {
 
 // --- plugins through the host ---------------------------------------------------
 
-/// One instance built by the host from a one-line config; empty if the plugin
-/// is not built (or fails to configure), with the reason.
-class PluginHost {
- public:
-  explicit PluginHost(const std::string& yaml) {
-    static std::atomic<int> serial{0};
-    core::ConfigRequest request;
-    request.embedded_text = yaml;
-    request.embedded_name = "<perception bench>";
-    request.use_default_plugin_paths = false;
-    request.extra_plugin_paths = {AOM_PLUGIN_DIR};
-    core::Problems problems;
-    const core::ResolvedConfig config = core::resolveConfig(request, registry_, problems);
-    if (!problems.empty()) {
-      reason_ = problems.formatted().front();
-      return;
-    }
-    folder_ = fs::temp_directory_path() / ("aom_bench_" + std::to_string(::getpid()) + "_" + std::to_string(serial++));
-    fs::create_directories(folder_);
-    try {
-      instances_ = std::make_unique<core::InstanceSet>(config, registry_, log_, folder_.string());
-    } catch (const std::exception& e) {
-      reason_ = e.what();
-    }
+/// The host of a one-line config; none if the plugin is not built (or fails to configure).
+std::unique_ptr<test::PluginHost> hostOf(const std::string& yaml) {
+  try {
+    return std::make_unique<test::PluginHost>(yaml, LogLevel::Error);
+  } catch (const std::exception&) {
+    return nullptr;
   }
-  ~PluginHost() {
-    instances_.reset();
-    std::error_code ignored;
-    if (!folder_.empty()) fs::remove_all(folder_, ignored);
-  }
-  template <class Kind>
-  Kind* get() const {
-    return instances_ ? instances_->get<Kind>(Kind::kKind) : nullptr;
-  }
-  const std::string& reason() const { return reason_; }
+}
 
- private:
-  fs::path folder_;
-  core::PluginRegistry registry_;
-  core::RunLog log_{LogLevel::Error};
-  std::unique_ptr<core::InstanceSet> instances_;
-  std::string reason_;
-};
+/// Its instance of `Kind` (id = the kind); null without a host.
+template <class Kind>
+Kind* instanceOf(const std::unique_ptr<test::PluginHost>& host) {
+  return host ? &host->get<Kind>() : nullptr;
+}
 
 std::string slot(const std::string& kind, const std::string& plugin) { return kind + ": {plugin: " + plugin + "}\n"; }
 
@@ -278,8 +245,8 @@ void record(MethodFigures& m, const Timing& t, const Pose3& estimate, const Pose
 
 MethodFigures runPlugin(const std::string& plugin, const std::vector<Pair>& pairs) {
   MethodFigures m{plugin + " (aom)", {}, {}, {}, {}, ""};
-  PluginHost host(slot("registration", plugin));
-  Registration* registration = host.get<Registration>();
+  const auto host = hostOf(slot("registration", plugin));
+  Registration* registration = instanceOf<Registration>(host);
   if (registration == nullptr) {
     m.note = "not built";
     return m;
@@ -337,8 +304,8 @@ void compareFeatures(const std::vector<TruthFrame>& frames) {
   std::printf("\n== feature plugins: consecutive frame pairs, time and inliers (medians)\n");
   std::printf("%-10s %9s %9s %9s %10s %10s\n", "plugin", "cpu ms", "wall ms", "inliers", "rot deg", "trans mm");
   for (const std::string plugin : {"asift", "sift", "orb", "akaze"}) {
-    PluginHost host(slot("features", plugin));
-    FeatureMatcher* matcher = host.get<FeatureMatcher>();
+    const auto host = hostOf(slot("features", plugin));
+    FeatureMatcher* matcher = instanceOf<FeatureMatcher>(host);
     if (matcher == nullptr) {
       std::printf("%-10s not built\n", plugin.c_str());
       continue;
@@ -370,11 +337,12 @@ struct FramePipeline {
 /// frame, ICP onto the previous frame's object from that guess.
 FramePipeline perFrame(std::vector<TruthFrame> frames) {
   FramePipeline out;
-  PluginHost segmenter_host(slot("segmenter", "table_cluster")), orb_host(slot("features", "orb")),
-      icp_host(slot("registration", "icp_color_point_to_plane"));
-  Segmenter* segmenter = segmenter_host.get<Segmenter>();
-  FeatureMatcher* orb = orb_host.get<FeatureMatcher>();
-  Registration* icp = icp_host.get<Registration>();
+  const auto segmenter_host = hostOf(slot("segmenter", "table_cluster"));
+  const auto orb_host = hostOf(slot("features", "orb"));
+  const auto icp_host = hostOf(slot("registration", "icp_color_point_to_plane"));
+  Segmenter* segmenter = instanceOf<Segmenter>(segmenter_host);
+  FeatureMatcher* orb = instanceOf<FeatureMatcher>(orb_host);
+  Registration* icp = instanceOf<Registration>(icp_host);
   if (icp == nullptr) return out;
   out.segmentation = segmenter ? "table_cluster" : "table_cluster not built: perception_support extractObject timed instead";
   if (orb == nullptr) out.segmentation += "; orb not built: identity guess";

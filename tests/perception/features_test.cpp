@@ -2,12 +2,8 @@
 // milk box's ground truth: frames of the box turned about the table normal,
 // each plugin built through the host from a one-line config as a run builds it.
 // Inliers and times are printed for the report ("[ features ]" lines).
-#include <unistd.h>
-
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <limits>
@@ -20,51 +16,11 @@
 
 #include <aom/features.hpp>
 
-#include "aom/core/config.hpp"
-#include "aom/core/instances.hpp"
 #include "perception_support.hpp"
+#include "plugin_host.hpp"
 
 namespace aom::test {
 namespace {
-namespace fs = std::filesystem;
-
-/// A features instance (id "features") built through the host from `yaml`.
-class FeatureHost {
- public:
-  explicit FeatureHost(const std::string& yaml) {
-    static std::atomic<int> counter{0};
-    core::ConfigRequest request;
-    request.embedded_text = yaml;
-    request.embedded_name = "<features test config>";
-    request.use_default_plugin_paths = false;
-    request.extra_plugin_paths = {AOM_PLUGIN_DIR};
-    core::Problems problems;
-    const auto config = core::resolveConfig(request, registry_, problems);
-    if (!problems.empty()) throw Error(problems.formatted().front());
-    run_directory_ = (fs::temp_directory_path() /
-                      ("aom_features_" + std::to_string(::getpid()) + "_" + std::to_string(counter++)))
-                         .string();
-    fs::create_directories(run_directory_);
-    instances_ = std::make_unique<core::InstanceSet>(config, registry_, log_, run_directory_);
-  }
-  ~FeatureHost() {
-    instances_.reset();
-    std::error_code ignored;
-    fs::remove_all(run_directory_, ignored);
-  }
-  FeatureMatcher& matcher() const {
-    FeatureMatcher* matcher = instances_->get<FeatureMatcher>("features");
-    if (matcher == nullptr) throw Error("the test config has no features instance");
-    return *matcher;
-  }
-
- private:
-  std::string run_directory_;
-  core::PluginRegistry registry_;
-  core::RunLog log_{LogLevel::Warn};
-  std::unique_ptr<core::InstanceSet> instances_;
-};
-
 std::string configOf(const std::string& plugin, const std::string& extra = "") {
   return "features: {plugin: " + plugin + (extra.empty() ? "" : ", " + extra) + "}\n";
 }
@@ -107,10 +63,10 @@ void report(const std::string& plugin, const std::string& what, const Timed& t, 
 
 /// Estimates `previous` -> `current` with a fresh instance of `plugin` and prints the figures.
 Timed estimateAndReport(const std::string& plugin, double previous_yaw, double current_yaw) {
-  FeatureHost host(configOf(plugin));
+  PluginHost host(configOf(plugin));
   const TruthFrame& previous = milkBoxAt(previous_yaw);
   const TruthFrame& current = milkBoxAt(current_yaw);
-  const Timed t = estimateTimed(host.matcher(), previous, current);
+  const Timed t = estimateTimed(host.get<FeatureMatcher>(), previous, current);
   std::ostringstream what;
   what << previous_yaw << " -> " << current_yaw << " deg";
   report(plugin, what.str(), t, trueMotion(previous, current));
@@ -149,10 +105,10 @@ TEST_P(FeatureMatcherOnMilkBox, FramesFifteenDegreesApartGiveTheTrueMotion) {
 }
 
 TEST_P(FeatureMatcherOnMilkBox, InlierPairsAreTheSameObjectPointInBothFrames) {
-  FeatureHost host(configOf(GetParam()));
+  PluginHost host(configOf(GetParam()));
   const TruthFrame& previous = milkBoxAt(0);
   const TruthFrame& current = milkBoxAt(15);
-  const InitialGuess guess = host.matcher().estimate(previous.frame, previous.mask, current.frame, current.mask);
+  const InitialGuess guess = host.get<FeatureMatcher>().estimate(previous.frame, previous.mask, current.frame, current.mask);
   ASSERT_FALSE(guess.inlier_pairs.empty());
   const Pose3 truth = trueMotion(previous, current);
   for (const auto& [p, c] : guess.inlier_pairs) {
@@ -177,14 +133,14 @@ TEST_P(FeatureMatcherOnMilkBox, IdenticalFramesGiveTheIdentity) {
 }
 
 TEST_P(FeatureMatcherOnMilkBox, AnEmptyMaskIsAFlaggedFallback) {
-  FeatureHost host(configOf(GetParam()));
+  PluginHost host(configOf(GetParam()));
   const TruthFrame& f = milkBoxAt(0);
   ImageMask nothing{f.mask.width, f.mask.height, std::vector<std::uint8_t>(f.mask.data.size(), 0)};
   InitialGuess guess;
-  ASSERT_NO_THROW(guess = host.matcher().estimate(f.frame, f.mask, f.frame, nothing));
+  ASSERT_NO_THROW(guess = host.get<FeatureMatcher>().estimate(f.frame, f.mask, f.frame, nothing));
   expectFlaggedIdentity(guess);
   EXPECT_EQ(guess.keypoints_current, 0);
-  ASSERT_NO_THROW(guess = host.matcher().estimate(f.frame, ImageMask{}, f.frame, f.mask));
+  ASSERT_NO_THROW(guess = host.get<FeatureMatcher>().estimate(f.frame, ImageMask{}, f.frame, f.mask));
   expectFlaggedIdentity(guess);
   EXPECT_EQ(guess.keypoints_previous, 0);
 }
@@ -192,7 +148,7 @@ TEST_P(FeatureMatcherOnMilkBox, AnEmptyMaskIsAFlaggedFallback) {
 // A segmenter may hand over a sliver of the object: a crop of a few pixels,
 // at the image border, must not upset the detectors.
 TEST_P(FeatureMatcherOnMilkBox, ATinyMaskAtTheBorderIsAFlaggedFallback) {
-  FeatureHost host(configOf(GetParam()));
+  PluginHost host(configOf(GetParam()));
   const TruthFrame& f = milkBoxAt(0);
   for (const int size : {1, 5}) {
     ImageMask corner{f.mask.width, f.mask.height, std::vector<std::uint8_t>(f.mask.data.size(), 0)};
@@ -202,28 +158,28 @@ TEST_P(FeatureMatcherOnMilkBox, ATinyMaskAtTheBorderIsAFlaggedFallback) {
     for (int v = f.mask.height - size; v < f.mask.height; ++v)
       for (int u = 0; u < size; ++u) near.depth[std::size_t(v) * f.mask.width + u] = 0.9f;
     InitialGuess guess;
-    ASSERT_NO_THROW(guess = host.matcher().estimate(f.frame, f.mask, near, corner)) << size << " px";
+    ASSERT_NO_THROW(guess = host.get<FeatureMatcher>().estimate(f.frame, f.mask, near, corner)) << size << " px";
     expectFlaggedIdentity(guess);
   }
 }
 
 TEST_P(FeatureMatcherOnMilkBox, AFrameWithoutDepthIsAFlaggedFallback) {
-  FeatureHost host(configOf(GetParam()));
+  PluginHost host(configOf(GetParam()));
   const TruthFrame& f = milkBoxAt(0);
   RgbdFrame blind = f.frame;
   std::fill(blind.depth.begin(), blind.depth.end(), std::numeric_limits<float>::quiet_NaN());
   InitialGuess guess;
-  ASSERT_NO_THROW(guess = host.matcher().estimate(f.frame, f.mask, blind, f.mask));
+  ASSERT_NO_THROW(guess = host.get<FeatureMatcher>().estimate(f.frame, f.mask, blind, f.mask));
   expectFlaggedIdentity(guess);
   EXPECT_EQ(guess.inliers, 0);
 }
 
 TEST_P(FeatureMatcherOnMilkBox, AMaskOfAnotherSizeIsRefusedByName) {
-  FeatureHost host(configOf(GetParam()));
+  PluginHost host(configOf(GetParam()));
   const TruthFrame& f = milkBoxAt(0);
   const ImageMask small{32, 24, std::vector<std::uint8_t>(32 * 24, 1)};
   try {
-    host.matcher().estimate(f.frame, f.mask, f.frame, small);
+    host.get<FeatureMatcher>().estimate(f.frame, f.mask, f.frame, small);
     FAIL() << "a 32x24 mask on a 640x480 frame was accepted";
   } catch (const InvalidInputError& e) {
     EXPECT_NE(std::string(e.what()).find("current mask: 32x24"), std::string::npos) << e.what();
@@ -234,8 +190,8 @@ TEST_P(FeatureMatcherOnMilkBox, TheSameSeedGivesTheSameResult) {
   const TruthFrame& previous = milkBoxAt(0);
   const TruthFrame& current = milkBoxAt(15);
   const auto run = [&] {
-    FeatureHost host("seed: 7\n" + configOf(GetParam()));
-    return host.matcher().estimate(previous.frame, previous.mask, current.frame, current.mask);
+    PluginHost host("seed: 7\n" + configOf(GetParam()));
+    return host.get<FeatureMatcher>().estimate(previous.frame, previous.mask, current.frame, current.mask);
   };
   const InitialGuess a = run();
   const InitialGuess b = run();
@@ -258,11 +214,11 @@ TEST(AsiftFeatures, FramesFortyDegreesApartStillGiveTheTrueMotion) {
 // A run matches frame k-1 to k and then k to k+1: the second call reuses the
 // features of frame k, and must give what a matcher without memory gives.
 TEST(AsiftFeatures, ReusingTheFeaturesOfASharedFrameChangesNothing) {
-  FeatureHost cached(configOf("asift"));
-  FeatureHost fresh(configOf("asift", "cached_frames: 0"));
-  estimateTimed(cached.matcher(), milkBoxAt(0), milkBoxAt(15));
-  const Timed reused = estimateTimed(cached.matcher(), milkBoxAt(15), milkBoxAt(40));
-  const Timed anew = estimateTimed(fresh.matcher(), milkBoxAt(15), milkBoxAt(40));
+  PluginHost cached(configOf("asift"));
+  PluginHost fresh(configOf("asift", "cached_frames: 0"));
+  estimateTimed(cached.get<FeatureMatcher>(), milkBoxAt(0), milkBoxAt(15));
+  const Timed reused = estimateTimed(cached.get<FeatureMatcher>(), milkBoxAt(15), milkBoxAt(40));
+  const Timed anew = estimateTimed(fresh.get<FeatureMatcher>(), milkBoxAt(15), milkBoxAt(40));
   const Pose3 truth = trueMotion(milkBoxAt(15), milkBoxAt(40));
   report("asift", "15 -> 40 reused", reused, truth);
   report("asift", "15 -> 40 anew", anew, truth);
@@ -282,7 +238,7 @@ TEST(OrbFeatures, FramesFortyDegreesApartAreRightOrFlagged) {
 /// Instance construction (and its configure) must fail naming `key`.
 void expectConfigureFailure(const std::string& yaml, const std::string& key) {
   try {
-    FeatureHost host(yaml);
+    PluginHost host(yaml);
     FAIL() << "accepted: " << yaml;
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();

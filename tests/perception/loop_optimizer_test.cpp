@@ -6,13 +6,9 @@
 // (about 0.3 deg and 1 mm per edge, biased, so the chained poses drift).
 // Criteria: the loop-closure error shrinks and ends within 1 deg and 3 mm,
 // and every pose ends near the truth. Plus determinism and degenerate inputs.
-#include <unistd.h>
-
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <filesystem>
 #include <iostream>
 #include <limits>
 #include <random>
@@ -23,65 +19,15 @@
 #include <aom/loop_optimizer.hpp>
 #include <aom/registration.hpp>
 
-#include "aom/core/config.hpp"
-#include "aom/core/instances.hpp"
 #include "aom/perception/quality.hpp"
 #include "perception_support.hpp"
+#include "plugin_host.hpp"
 
 namespace aom::test {
 namespace {
-namespace fs = std::filesystem;
-
 constexpr double kDeg = M_PI / 180.0;
 constexpr double kMaxClosureDeg = 1.0;
 constexpr double kMaxClosureM = 0.003;
-
-// ---------------------------------------------------------------- host
-
-// Instances built through the host from an embedded config, as a run builds them.
-class LoopHost {
- public:
-  explicit LoopHost(const std::string& yaml) {
-    static std::atomic<int> counter{0};
-    core::ConfigRequest request;
-    request.embedded_text = yaml;
-    request.embedded_name = "<loop optimizer test config>";
-    request.use_default_plugin_paths = false;
-    request.extra_plugin_paths = {AOM_PLUGIN_DIR};
-    core::Problems problems;
-    const auto config = core::resolveConfig(request, registry_, problems);
-    if (!problems.empty()) throw Error(problems.formatted().front());
-    run_directory_ =
-        (fs::temp_directory_path() / ("aom_loop_" + std::to_string(::getpid()) + "_" + std::to_string(counter++))).string();
-    fs::create_directories(run_directory_);
-    instances_ = std::make_unique<core::InstanceSet>(config, registry_, log_, run_directory_);
-  }
-  ~LoopHost() {
-    instances_.reset();
-    std::error_code ignored;
-    fs::remove_all(run_directory_, ignored);
-  }
-  template <class Kind>
-  Kind& get(const std::string& id) const {
-    Kind* instance = instances_->get<Kind>(id);
-    if (instance == nullptr) throw Error("no " + std::string(Kind::kKind) + " instance '" + id + "' in the test config");
-    return *instance;
-  }
-  LoopOptimizer& optimizer() const { return get<LoopOptimizer>("loop_optimizer"); }
-
-  /// True when this build holds a plugin of that name.
-  static bool available(const std::string& plugin) {
-    core::PluginRegistry registry;
-    registry.scan({{AOM_PLUGIN_DIR, "this build"}});
-    return registry.find(plugin) != nullptr;
-  }
-
- private:
-  std::string run_directory_;
-  core::PluginRegistry registry_;
-  core::RunLog log_{LogLevel::Warn};
-  std::unique_ptr<core::InstanceSet> instances_;
-};
 
 std::string configOf(const std::string& plugin, const std::string& extra = "") {
   return "loop_optimizer: {plugin: " + plugin + (extra.empty() ? "" : ", " + extra) + "}\n";
@@ -344,10 +290,10 @@ struct Outcome {
 };
 
 Outcome optimise(const std::string& config, const TruthLoop& loop, const std::string& label) {
-  LoopHost host(config);
+  PluginHost host(config);
   Outcome outcome;
   const auto start = std::chrono::steady_clock::now();
-  outcome.solution = host.optimizer().optimize(loop.clouds, loop.graph);
+  outcome.solution = host.get<LoopOptimizer>().optimize(loop.clouds, loop.graph);
   outcome.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   outcome.before = errorsOf(loop, loop.graph.initial_poses);
   outcome.after = errorsOf(loop, outcome.solution.poses);
@@ -471,8 +417,8 @@ TEST(PoseGraphLoop, ZeroOrSingularInformationFallsBackToIdentityAndStillCloses) 
 class LoopOptimizers : public ::testing::TestWithParam<std::string> {
  protected:
   LoopSolution run(const std::vector<PointCloud>& clouds, const LoopGraph& graph) {
-    LoopHost host(configOf(GetParam()));
-    return host.optimizer().optimize(clouds, graph);
+    PluginHost host(configOf(GetParam()));
+    return host.get<LoopOptimizer>().optimize(clouds, graph);
   }
   void expectSane(const LoopSolution& s, std::size_t frames) {
     ASSERT_EQ(s.poses.size(), frames);
@@ -631,13 +577,13 @@ INSTANTIATE_TEST_SUITE_P(Both, SimulatedLoopClosure, ::testing::Values("virtual_
 // the closure worse and stay finite.
 TEST(SimulatedLoopWithIcp, OptimisersDoNotWorsenTheClosureOfIcpEdges) {
   const std::string icp = "icp_color_point_to_plane";
-  if (!LoopHost::available(icp)) GTEST_SKIP() << icp << " is not in this build";
+  if (!PluginHost::available(icp)) GTEST_SKIP() << icp << " is not in this build";
   const SimulatedLoop& s = simulatedLoop();
   TruthLoop loop;
   loop.clouds = s.loop.clouds;
   loop.truth = s.loop.truth;
-  LoopHost registration_host("registration: {plugin: " + icp + "}\n");
-  Registration& registration = registration_host.get<Registration>("registration");
+  PluginHost registration_host("registration: {plugin: " + icp + "}\n");
+  Registration& registration = registration_host.get<Registration>();
   const int n = int(loop.clouds.size());
   for (const auto& noisy : s.loop.graph.edges) {
     if (!(noisy.to == noisy.from + 1 || (noisy.from == n - 1 && noisy.to == 0))) continue;

@@ -8,12 +8,11 @@
 
 #include <aom/registration.hpp>
 
-#include "aom/core/config.hpp"
-#include "aom/core/instances.hpp"
 #include "aom/perception/inter_loop.hpp"
 #include "aom/perception/model.hpp"
 #include "aom/perception/quality.hpp"
 #include "perception_support.hpp"
+#include "plugin_host.hpp"
 
 namespace {
 
@@ -98,27 +97,6 @@ TEST(QualityFigures, HistogramsShowMisalignmentAndAreWrittenAsCsvAndSvg) {
   fs::remove_all(folder);
 }
 
-/// The registration plugin through the host.
-class RegistrationHost {
- public:
-  explicit RegistrationHost(const std::string& plugin) {
-    core::ConfigRequest request;
-    request.embedded_text = "registration: {plugin: " + plugin + "}\n";
-    request.use_default_plugin_paths = false;
-    request.extra_plugin_paths = {AOM_PLUGIN_DIR};
-    core::Problems problems;
-    const auto config = core::resolveConfig(request, registry_, problems);
-    if (!problems.empty()) throw Error(problems.formatted().front());
-    instances_ = std::make_unique<core::InstanceSet>(config, registry_, log_, "/tmp");
-  }
-  Registration& get() { return *instances_->get<Registration>("registration"); }
-
- private:
-  core::PluginRegistry registry_;
-  core::RunLog log_{LogLevel::Warn};
-  std::unique_ptr<core::InstanceSet> instances_;
-};
-
 /// The milk box's side and top faces as one loop would see them, in its own frame.
 PointCloud loopModelOfBox() {
   std::vector<PointCloud> views;
@@ -160,8 +138,8 @@ Pose3 offPrior(const Pose3& truth, double degrees, double metres) {
 
 TEST(InterLoopRegistration, RecoversAFlipFromAPriorOff30DegreesAnd3cm) {
   const FlipCase c = flipCase();
-  RegistrationHost icp("icp_color_point_to_plane");
-  const auto result = perception::registerLoop(c.loop, c.model, offPrior(c.truth, 30, 0.03), icp.get());
+  test::PluginHost icp("registration: {plugin: icp_color_point_to_plane}\n");
+  const auto result = perception::registerLoop(c.loop, c.model, offPrior(c.truth, 30, 0.03), icp.get<Registration>());
   ASSERT_TRUE(result.succeeded) << "fitness " << result.registration.fitness;
   EXPECT_LT(test::rotationErrorDeg(result.registration.T_target_source, c.truth), 2.0);
   EXPECT_LT(test::translationError(result.registration.T_target_source, c.truth), 0.005);
@@ -170,8 +148,8 @@ TEST(InterLoopRegistration, RecoversAFlipFromAPriorOff30DegreesAnd3cm) {
 
 TEST(InterLoopRegistration, FallsBackToGlobalRegistrationWhenIcpCannotConverge) {
   const FlipCase c = flipCase();
-  RegistrationHost icp("icp_color_point_to_plane");
-  const auto result = perception::registerLoop(c.loop, c.model, offPrior(c.truth, 70, 0.06), icp.get());
+  test::PluginHost icp("registration: {plugin: icp_color_point_to_plane}\n");
+  const auto result = perception::registerLoop(c.loop, c.model, offPrior(c.truth, 70, 0.06), icp.get<Registration>());
   EXPECT_TRUE(result.used_global);
   ASSERT_TRUE(result.succeeded) << "fitness " << result.registration.fitness;
   EXPECT_LT(test::rotationErrorDeg(result.registration.T_target_source, c.truth), 2.0);

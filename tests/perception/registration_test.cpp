@@ -3,13 +3,9 @@
 // built through the host from a one-line config, as a run builds it. The
 // true motion between frames a (target) and b (source) is
 // T_W_O(a) * T_W_O(b)^-1. Error figures are printed as "[ registration ]".
-#include <unistd.h>
-
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <limits>
@@ -23,50 +19,11 @@
 
 #include <aom/registration.hpp>
 
-#include "aom/core/config.hpp"
-#include "aom/core/instances.hpp"
 #include "perception_support.hpp"
+#include "plugin_host.hpp"
 
 namespace aom::test {
 namespace {
-namespace fs = std::filesystem;
-
-/// One registration instance (id "registration") resolved and built by the host.
-class RegistrationHost {
- public:
-  explicit RegistrationHost(const std::string& yaml) {
-    static std::atomic<int> serial{0};
-    core::ConfigRequest request;
-    request.embedded_text = yaml;
-    request.embedded_name = "<registration test config>";
-    request.use_default_plugin_paths = false;
-    request.extra_plugin_paths = {AOM_PLUGIN_DIR};
-    core::Problems problems;
-    const core::ResolvedConfig config = core::resolveConfig(request, registry_, problems);
-    if (!problems.empty()) throw Error(problems.formatted().front());
-    folder_ = fs::temp_directory_path() / ("aom_registration_" + std::to_string(::getpid()) + "_" +
-                                           std::to_string(serial++));
-    fs::create_directories(folder_);
-    instances_ = std::make_unique<core::InstanceSet>(config, registry_, log_, folder_.string());
-  }
-  ~RegistrationHost() {
-    instances_.reset();
-    std::error_code ignored;
-    fs::remove_all(folder_, ignored);
-  }
-  Registration& registration() const {
-    Registration* r = instances_->get<Registration>("registration");
-    if (r == nullptr) throw Error("the test config has no registration instance");
-    return *r;
-  }
-
- private:
-  fs::path folder_;
-  core::PluginRegistry registry_;
-  core::RunLog log_{LogLevel::Warn};
-  std::unique_ptr<core::InstanceSet> instances_;
-};
-
 std::string configFor(const std::string& plugin, const std::string& extra = "") {
   return "registration: {plugin: " + plugin + (extra.empty() ? "" : ", " + extra) + "}\n";
 }
@@ -174,16 +131,16 @@ void printLoop(const std::string& label, const LoopErrors& e) {
 
 TEST(IcpColorPointToPlane, RotationLoopFromIdentityGuessIsWithinHalfADegreeAndTwoMillimetres) {
   ASSERT_GE(loopFrames().size(), 30u);
-  RegistrationHost host(configFor("icp_color_point_to_plane"));
-  const LoopErrors e = alignLoop(host.registration(), true);
+  PluginHost host(configFor("icp_color_point_to_plane"));
+  const LoopErrors e = alignLoop(host.get<Registration>(), true);
   printLoop("identity guess", e);
   EXPECT_LE(median(e.rotation_deg), 0.5);
   EXPECT_LE(median(e.translation_m), 0.002);
 }
 
 TEST(IcpColorPointToPlane, RotationLoopFromAGuessFiveDegreesOffIsWithinHalfADegreeAndTwoMillimetres) {
-  RegistrationHost host(configFor("icp_color_point_to_plane"));
-  const LoopErrors e = alignLoop(host.registration(), false);
+  PluginHost host(configFor("icp_color_point_to_plane"));
+  const LoopErrors e = alignLoop(host.get<Registration>(), false);
   printLoop("guess 5 deg from truth", e);
   EXPECT_LE(median(e.rotation_deg), 0.5);
   EXPECT_LE(median(e.translation_m), 0.002);
@@ -194,7 +151,7 @@ TEST(IcpColorPointToPlane, RotationLoopFromAGuessFiveDegreesOffIsWithinHalfADegr
 
 TEST(IcpColorPointToPlane, LevelListsOfDifferentLengthsAreRefusedByName) {
   try {
-    RegistrationHost host(configFor("icp_color_point_to_plane", "voxel_sizes: [0.01, 0.005], max_iterations: [10]"));
+    PluginHost host(configFor("icp_color_point_to_plane", "voxel_sizes: [0.01, 0.005], max_iterations: [10]"));
     FAIL() << "a config with two voxel sizes and one iteration count was accepted";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("max_correspondence_distances"), std::string::npos) << e.what();
@@ -203,7 +160,7 @@ TEST(IcpColorPointToPlane, LevelListsOfDifferentLengthsAreRefusedByName) {
 }
 
 TEST(IcpColorPointToPlane, VoxelSizesGrowingTowardsTheFineLevelAreRefused) {
-  EXPECT_THROW(RegistrationHost(configFor("icp_color_point_to_plane", "voxel_sizes: [0.003, 0.006, 0.012]")), Error);
+  EXPECT_THROW(PluginHost(configFor("icp_color_point_to_plane", "voxel_sizes: [0.003, 0.006, 0.012]")), Error);
 }
 
 // --- every plugin -----------------------------------------------------------
@@ -211,10 +168,10 @@ TEST(IcpColorPointToPlane, VoxelSizesGrowingTowardsTheFineLevelAreRefused) {
 class RegistrationPlugin : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(RegistrationPlugin, RecoversATenDegreeTwoCentimetrePerturbation) {
-  RegistrationHost host(perturbationConfig(GetParam()));
+  PluginHost host(perturbationConfig(GetParam()));
   const auto& frames = loopFrames();
   const Pose3 truth = trueMotion(frames[3], frames[4]);
-  const RegistrationResult r = host.registration().align(frames[4].object_W, frames[3].object_W, perturbed(truth, 10.0, 0.02));
+  const RegistrationResult r = host.get<Registration>().align(frames[4].object_W, frames[3].object_W, perturbed(truth, 10.0, 0.02));
   const double rotation = rotationErrorDeg(r.T_target_source, truth), translation = translationError(r.T_target_source, truth);
   std::cout << "[ registration ] " << GetParam() << ", 10 deg / 2 cm perturbation: rotation error " << std::fixed
             << std::setprecision(3) << rotation << " deg, translation " << 1000.0 * translation << " mm, fitness "
@@ -227,20 +184,20 @@ TEST_P(RegistrationPlugin, RecoversATenDegreeTwoCentimetrePerturbation) {
 }
 
 TEST_P(RegistrationPlugin, InformationIsSymmetricPositiveSemiDefinite) {
-  RegistrationHost host(perturbationConfig(GetParam()));
+  PluginHost host(perturbationConfig(GetParam()));
   const auto& frames = loopFrames();
   const RegistrationResult r =
-      host.registration().align(frames[1].object_W, frames[0].object_W, trueMotion(frames[0], frames[1]));
+      host.get<Registration>().align(frames[1].object_W, frames[0].object_W, trueMotion(frames[0], frames[1]));
   EXPECT_TRUE(symmetric(r.information));
   EXPECT_TRUE(positiveSemiDefinite(r.information));
   EXPECT_GT(r.information.trace(), 0.0);
 }
 
 TEST_P(RegistrationPlugin, CorrespondencesPairNearbyPointsOfTheCallersClouds) {
-  RegistrationHost host(perturbationConfig(GetParam()));
+  PluginHost host(perturbationConfig(GetParam()));
   const auto& frames = loopFrames();
   const PointCloud &source = frames[1].object_W, &target = frames[0].object_W;
-  const RegistrationResult r = host.registration().align(source, target, trueMotion(frames[0], frames[1]));
+  const RegistrationResult r = host.get<Registration>().align(source, target, trueMotion(frames[0], frames[1]));
   ASSERT_FALSE(r.correspondences.empty());
   std::vector<double> distances;
   for (const Correspondence& c : r.correspondences) {
@@ -253,25 +210,25 @@ TEST_P(RegistrationPlugin, CorrespondencesPairNearbyPointsOfTheCallersClouds) {
 }
 
 TEST_P(RegistrationPlugin, AFlatPlaneAloneIsFlaggedAndFinite) {
-  RegistrationHost host(configFor(GetParam()));
+  PluginHost host(configFor(GetParam()));
   const PointCloud plane = flatPlane();
   PointCloud shifted = plane;
   for (auto& p : shifted.xyz) p += Eigen::Vector3f(0.01f, 0.005f, 0.0f);
   RegistrationResult r;
-  ASSERT_NO_THROW(r = host.registration().align(shifted, plane, Pose3::Identity()));
+  ASSERT_NO_THROW(r = host.get<Registration>().align(shifted, plane, Pose3::Identity()));
   EXPECT_FALSE(r.converged);
   expectFiniteRigid(r);
 }
 
 TEST_P(RegistrationPlugin, CloudsOfNaNOnlyAreFlaggedAndFinite) {
-  RegistrationHost host(configFor(GetParam()));
+  PluginHost host(configFor(GetParam()));
   PointCloud nan_cloud;
   nan_cloud.xyz.assign(500, Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN()));
   const PointCloud& real = loopFrames()[0].object_W;
   using Pair = std::pair<const PointCloud*, const PointCloud*>;
   for (const auto& [source, target] : {Pair{&nan_cloud, &real}, Pair{&real, &nan_cloud}}) {
     RegistrationResult r;
-    ASSERT_NO_THROW(r = host.registration().align(*source, *target, Pose3::Identity()));
+    ASSERT_NO_THROW(r = host.get<Registration>().align(*source, *target, Pose3::Identity()));
     EXPECT_FALSE(r.converged);
     EXPECT_EQ(r.fitness, 0.0);
     expectFiniteRigid(r);
@@ -279,39 +236,39 @@ TEST_P(RegistrationPlugin, CloudsOfNaNOnlyAreFlaggedAndFinite) {
 }
 
 TEST_P(RegistrationPlugin, NaNPointsAmongRealOnesAreSkipped) {
-  RegistrationHost host(perturbationConfig(GetParam()));
+  PluginHost host(perturbationConfig(GetParam()));
   const auto& frames = loopFrames();
   PointCloud source = frames[1].object_W;
   for (std::size_t i = 0; i < source.size(); i += 5) source.xyz[i] = Eigen::Vector3f::Constant(std::nanf(""));
   const Pose3 truth = trueMotion(frames[0], frames[1]);
-  const RegistrationResult r = host.registration().align(source, frames[0].object_W, perturbed(truth, 3.0, 0.005));
+  const RegistrationResult r = host.get<Registration>().align(source, frames[0].object_W, perturbed(truth, 3.0, 0.005));
   expectFiniteRigid(r);
   EXPECT_LE(rotationErrorDeg(r.T_target_source, truth), 1.0);
   for (const Correspondence& c : r.correspondences) ASSERT_TRUE(source.xyz[std::size_t(c.source)].allFinite());
 }
 
 TEST_P(RegistrationPlugin, AHandfulOfPointsIsFlaggedAndFinite) {
-  RegistrationHost host(configFor(GetParam()));
+  PluginHost host(configFor(GetParam()));
   PointCloud few;
   for (int i = 0; i < 5; ++i) few.xyz.emplace_back(0.01f * i, 0.02f * (i % 2), 0.03f);
   RegistrationResult r;
-  ASSERT_NO_THROW(r = host.registration().align(few, few, Pose3::Identity()));
+  ASSERT_NO_THROW(r = host.get<Registration>().align(few, few, Pose3::Identity()));
   EXPECT_FALSE(r.converged);
   expectFiniteRigid(r);
 }
 
 TEST_P(RegistrationPlugin, AnEmptyCloudIsRefusedByTheKindContract) {
-  RegistrationHost host(configFor(GetParam()));
-  EXPECT_THROW(host.registration().align(PointCloud{}, loopFrames()[0].object_W, Pose3::Identity()), InvalidInputError);
+  PluginHost host(configFor(GetParam()));
+  EXPECT_THROW(host.get<Registration>().align(PointCloud{}, loopFrames()[0].object_W, Pose3::Identity()), InvalidInputError);
 }
 
 TEST_P(RegistrationPlugin, TheSameInputGivesTheSameResult) {
-  RegistrationHost first(perturbationConfig(GetParam())), second(perturbationConfig(GetParam()));
+  PluginHost first(perturbationConfig(GetParam())), second(perturbationConfig(GetParam()));
   const auto& frames = loopFrames();
   const Pose3 guess = perturbed(trueMotion(frames[5], frames[6]), 4.0, 0.01);
-  const RegistrationResult a = first.registration().align(frames[6].object_W, frames[5].object_W, guess);
-  const RegistrationResult b = second.registration().align(frames[6].object_W, frames[5].object_W, guess);
-  const RegistrationResult c = first.registration().align(frames[6].object_W, frames[5].object_W, guess);
+  const RegistrationResult a = first.get<Registration>().align(frames[6].object_W, frames[5].object_W, guess);
+  const RegistrationResult b = second.get<Registration>().align(frames[6].object_W, frames[5].object_W, guess);
+  const RegistrationResult c = first.get<Registration>().align(frames[6].object_W, frames[5].object_W, guess);
   for (const RegistrationResult* other : {&b, &c}) {
     EXPECT_TRUE(a.T_target_source.matrix() == other->T_target_source.matrix());
     EXPECT_EQ(a.fitness, other->fitness);

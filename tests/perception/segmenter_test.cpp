@@ -5,34 +5,15 @@
 
 #include <aom/segmenter.hpp>
 
-#include "aom/core/config.hpp"
-#include "aom/core/instances.hpp"
 #include "perception_support.hpp"
+#include "plugin_host.hpp"
 
 namespace {
 
 using namespace aom;
+using test::PluginHost;
 
-/// A table_cluster instance built through the host.
-class SegmenterHost {
- public:
-  explicit SegmenterHost(const std::string& yaml = "segmenter: {plugin: table_cluster}\n") {
-    core::ConfigRequest request;
-    request.embedded_text = yaml;
-    request.use_default_plugin_paths = false;
-    request.extra_plugin_paths = {AOM_PLUGIN_DIR};
-    core::Problems problems;
-    const auto config = core::resolveConfig(request, registry_, problems);
-    if (!problems.empty()) throw Error(problems.formatted().front());
-    instances_ = std::make_unique<core::InstanceSet>(config, registry_, log_, "/tmp");
-  }
-  Segmenter& get() { return *instances_->get<Segmenter>("segmenter"); }
-
- private:
-  core::PluginRegistry registry_;
-  core::RunLog log_{LogLevel::Warn};
-  std::unique_ptr<core::InstanceSet> instances_;
-};
+const char* const kTableCluster = "segmenter: {plugin: table_cluster}\n";
 
 bool insideBox(const Eigen::Vector3f& p_W, const Pose3& T_W_O, double margin) {
   const Eigen::Vector3d p = T_W_O.inverse() * p_W.cast<double>();
@@ -41,9 +22,9 @@ bool insideBox(const Eigen::Vector3f& p_W, const Pose3& T_W_O, double margin) {
 
 TEST(TableCluster, FindsTheMilkBoxWithItsPixelsNormalsAndColours) {
   const test::TruthFrame truth = test::frameAtYaw(20.0, "kinect_v1");
-  SegmenterHost host;
+  PluginHost host(kTableCluster);
   const auto start = std::chrono::steady_clock::now();
-  const Segmentation result = host.get().segment(truth.frame);
+  const Segmentation result = host.get<Segmenter>().segment(truth.frame);
   std::cout << "table_cluster: " << result.object_W.size() << " points in "
             << std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() << " ms\n";
   ASSERT_TRUE(result.found) << result.reason;
@@ -76,16 +57,16 @@ TEST(TableCluster, FindsTheMilkBoxWithItsPixelsNormalsAndColours) {
 
 TEST(TableCluster, NoDepthOrNoObjectIsANamedObjectLostResult) {
   test::TruthFrame truth = test::frameAtYaw(0.0, "none");
-  SegmenterHost host;
+  PluginHost host(kTableCluster);
   RgbdFrame empty = truth.frame;
   std::fill(empty.depth.begin(), empty.depth.end(), NAN);
-  const Segmentation none = host.get().segment(empty);
+  const Segmentation none = host.get<Segmenter>().segment(empty);
   EXPECT_FALSE(none.found);
   EXPECT_EQ(none.reason.rfind("object lost: ", 0), 0u) << none.reason;
 
   // Only the table in the crop: the object stands far from where we look.
-  SegmenterHost elsewhere("segmenter: {plugin: table_cluster, start_position: [0.45, -0.3], workspace_radius: 0.1}\n");
-  const Segmentation table_only = elsewhere.get().segment(truth.frame);
+  PluginHost elsewhere("segmenter: {plugin: table_cluster, start_position: [0.45, -0.3], workspace_radius: 0.1}\n");
+  const Segmentation table_only = elsewhere.get<Segmenter>().segment(truth.frame);
   EXPECT_FALSE(table_only.found);
   EXPECT_FALSE(table_only.reason.empty());
 }
@@ -96,8 +77,9 @@ namespace {
 
 TEST(TableCluster, ThePclMethodFindsTheSameObject) {
   const aom::test::TruthFrame truth = aom::test::frameAtYaw(20.0, "kinect_v1");
-  SegmenterHost organised, pcl("segmenter: {plugin: table_cluster, method: pcl}\n");
-  const aom::Segmentation a = organised.get().segment(truth.frame), b = pcl.get().segment(truth.frame);
+  aom::test::PluginHost organised(kTableCluster), pcl("segmenter: {plugin: table_cluster, method: pcl}\n");
+  const aom::Segmentation a = organised.get<aom::Segmenter>().segment(truth.frame),
+                          b = pcl.get<aom::Segmenter>().segment(truth.frame);
   ASSERT_TRUE(a.found && b.found);
   std::size_t common = 0;
   for (std::size_t i = 0; i < a.mask.data.size(); ++i) common += a.mask.data[i] && b.mask.data[i];

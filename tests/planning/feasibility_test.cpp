@@ -5,11 +5,7 @@
 // cross-key configuration rules. Instances are built through the host from
 // embedded configs, as a run builds them.
 
-#include <unistd.h>
-
-#include <atomic>
 #include <cmath>
-#include <filesystem>
 #include <functional>
 #include <memory>
 #include <string>
@@ -19,58 +15,14 @@
 #include <aom/grasp_evaluator.hpp>
 #include <aom/stability_checker.hpp>
 
-#include "aom/core/config.hpp"
-#include "aom/core/instances.hpp"
 #include "aom/planning/obb.hpp"
 #include "aom/perception/model.hpp"
 #include "perception_support.hpp"
+#include "plugin_host.hpp"
 
 namespace aom::test {
 namespace {
-namespace fs = std::filesystem;
-
 constexpr double kDeg = M_PI / 180.0;
-
-// ---------------------------------------------------------------- host
-
-class FeasibilityHost {
- public:
-  explicit FeasibilityHost(const std::string& yaml) {
-    static std::atomic<int> counter{0};
-    core::ConfigRequest request;
-    request.embedded_text = yaml;
-    request.embedded_name = "<feasibility test config>";
-    request.use_default_plugin_paths = false;
-    request.extra_plugin_paths = {AOM_PLUGIN_DIR};
-    core::Problems problems;
-    const auto config = core::resolveConfig(request, registry_, problems);
-    if (!problems.empty()) throw Error(problems.formatted().front());
-    run_directory_ = (fs::temp_directory_path() /
-                      ("aom_feasibility_" + std::to_string(::getpid()) + "_" + std::to_string(counter++)))
-                         .string();
-    fs::create_directories(run_directory_);
-    instances_ = std::make_unique<core::InstanceSet>(config, registry_, log_, run_directory_);
-  }
-  ~FeasibilityHost() {
-    instances_.reset();
-    std::error_code ignored;
-    fs::remove_all(run_directory_, ignored);
-  }
-  template <class Kind>
-  Kind& get(const std::string& id) const {
-    Kind* instance = instances_->get<Kind>(id);
-    if (instance == nullptr) throw Error("no " + std::string(Kind::kKind) + " instance '" + id + "' in the test config");
-    return *instance;
-  }
-  GraspEvaluator& grasp() const { return get<GraspEvaluator>("grasp_evaluator"); }
-  StabilityChecker& stability() const { return get<StabilityChecker>("stability_checker"); }
-
- private:
-  std::string run_directory_;
-  core::PluginRegistry registry_;
-  core::RunLog log_{LogLevel::Warn};
-  std::unique_ptr<core::InstanceSet> instances_;
-};
 
 std::string graspConfig(const std::string& extra = "") {
   return "grasp_evaluator: {plugin: parallel_jaw" + (extra.empty() ? "" : ", " + extra) + "}\n";
@@ -205,10 +157,10 @@ bool contains(const std::string& text, const std::string& part) { return text.fi
 // ---------------------------------------------------------------- parallel_jaw
 
 TEST(ParallelJaw, RefusesABoxWiderThanTheOpeningFromEverySideNamingTheWidth) {
-  FeasibilityHost host(graspConfig());
+  PluginHost host(graspConfig());
   const Scene box = boxOnTable({0.2, 0.3, 0.1});
   for (ObbSide side : {ObbSide::PosX, ObbSide::NegX, ObbSide::PosY, ObbSide::NegY, ObbSide::PosZ}) {
-    const Feasibility f = host.grasp().evaluate(box.model, box.obb, side);
+    const Feasibility f = host.get<GraspEvaluator>().evaluate(box.model, box.obb, side);
     EXPECT_FALSE(f.feasible) << toString(side);
     EXPECT_EQ(f.score, 0.0);
     // ±X close across y (0.3 m); ±Y and +Z across x (0.2 m, the narrower).
@@ -219,10 +171,10 @@ TEST(ParallelJaw, RefusesABoxWiderThanTheOpeningFromEverySideNamingTheWidth) {
 }
 
 TEST(ParallelJaw, AcceptsTheSoupCanFromTheSidesAndTheTop) {
-  FeasibilityHost host(graspConfig());
+  PluginHost host(graspConfig());
   const Scene can = soupCan();
   for (ObbSide side : {ObbSide::PosX, ObbSide::NegX, ObbSide::PosY, ObbSide::NegY, ObbSide::PosZ}) {
-    const Feasibility f = host.grasp().evaluate(can.model, can.obb, side);
+    const Feasibility f = host.get<GraspEvaluator>().evaluate(can.model, can.obb, side);
     EXPECT_TRUE(f.feasible) << toString(side) << ": " << f.reason;
     EXPECT_GT(f.score, 0.0);
     EXPECT_LE(f.score, 1.0);
@@ -231,92 +183,92 @@ TEST(ParallelJaw, AcceptsTheSoupCanFromTheSidesAndTheTop) {
 }
 
 TEST(ParallelJaw, RefusesTheApproachFromBelowTheTable) {
-  FeasibilityHost host(graspConfig());
+  PluginHost host(graspConfig());
   const Scene can = soupCan();
-  const Feasibility f = host.grasp().evaluate(can.model, can.obb, ObbSide::NegZ);
+  const Feasibility f = host.get<GraspEvaluator>().evaluate(can.model, can.obb, ObbSide::NegZ);
   EXPECT_FALSE(f.feasible);
   EXPECT_TRUE(contains(f.reason, "below the table")) << f.reason;
 }
 
 TEST(ParallelJaw, WithoutNormalsThePointsPresenceCounts) {
-  FeasibilityHost host(graspConfig());
+  PluginHost host(graspConfig());
   Scene can = soupCan();
   can.model.normals.clear();
-  EXPECT_TRUE(host.grasp().evaluate(can.model, can.obb, ObbSide::PosX).feasible);
+  EXPECT_TRUE(host.get<GraspEvaluator>().evaluate(can.model, can.obb, ObbSide::PosX).feasible);
 }
 
 TEST(ParallelJaw, NormalsAlongTheApproachAreNoFingerContact) {
   // Every normal turned to the approach axis: no patch faces the fingers.
-  FeasibilityHost host(graspConfig());
+  PluginHost host(graspConfig());
   Scene can = soupCan();
   for (auto& n : can.model.normals) n = Eigen::Vector3f::UnitX();
-  const Feasibility f = host.grasp().evaluate(can.model, can.obb, ObbSide::PosX);
+  const Feasibility f = host.get<GraspEvaluator>().evaluate(can.model, can.obb, ObbSide::PosX);
   EXPECT_FALSE(f.feasible);
   EXPECT_TRUE(contains(f.reason, "finger patch on +Y: 0 points with normals within tolerance")) << f.reason;
 }
 
 TEST(ParallelJaw, APatchMissingOnOneSideIsNamed) {
   // Only the -Y half of the can was modelled: nothing for the +Y finger.
-  FeasibilityHost host(graspConfig());
+  PluginHost host(graspConfig());
   const Scene can = soupCan();
   Scene half;
   half.obb = can.obb;
   for (std::size_t i = 0; i < can.model.size(); ++i)
     if (can.model.xyz[i].y() < 0) add(half.model, can.model.xyz[i].cast<double>(), can.model.normals[i].cast<double>());
-  const Feasibility f = host.grasp().evaluate(half.model, half.obb, ObbSide::PosX);
+  const Feasibility f = host.get<GraspEvaluator>().evaluate(half.model, half.obb, ObbSide::PosX);
   EXPECT_FALSE(f.feasible);
   EXPECT_TRUE(contains(f.reason, "finger patch on +Y: 0 points")) << f.reason;
 }
 
 TEST(ParallelJaw, RefusesAnApproachSideWiderThanTheHand) {
-  FeasibilityHost host(graspConfig("max_approach_width: 0.08"));
+  PluginHost host(graspConfig("max_approach_width: 0.08"));
   const Scene can = soupCan();  // from +X the pads run along z: 0.102 m
-  const Feasibility f = host.grasp().evaluate(can.model, can.obb, ObbSide::PosX);
+  const Feasibility f = host.get<GraspEvaluator>().evaluate(can.model, can.obb, ObbSide::PosX);
   EXPECT_FALSE(f.feasible);
   EXPECT_TRUE(contains(f.reason, "0.102 m wide along the pads")) << f.reason;
   EXPECT_TRUE(contains(f.reason, "max_approach_width 0.080 m")) << f.reason;
 }
 
 TEST(ParallelJaw, AWiderMarginScoresHigher) {
-  FeasibilityHost host(graspConfig());
+  PluginHost host(graspConfig());
   const Scene narrow = boxOnTable({0.05, 0.2, 0.1}), wide = boxOnTable({0.12, 0.2, 0.1});
-  const Feasibility a = host.grasp().evaluate(narrow.model, narrow.obb, ObbSide::PosY);
-  const Feasibility b = host.grasp().evaluate(wide.model, wide.obb, ObbSide::PosY);
+  const Feasibility a = host.get<GraspEvaluator>().evaluate(narrow.model, narrow.obb, ObbSide::PosY);
+  const Feasibility b = host.get<GraspEvaluator>().evaluate(wide.model, wide.obb, ObbSide::PosY);
   ASSERT_TRUE(a.feasible) << a.reason;
   ASSERT_TRUE(b.feasible) << b.reason;
   EXPECT_GT(a.score, b.score);
 }
 
 TEST(ParallelJaw, DegenerateInputsAreInfeasibleWithAReason) {
-  FeasibilityHost host(graspConfig());
+  PluginHost host(graspConfig());
   const Scene can = soupCan();
-  Feasibility f = host.grasp().evaluate(PointCloud{}, can.obb, ObbSide::PosX);
+  Feasibility f = host.get<GraspEvaluator>().evaluate(PointCloud{}, can.obb, ObbSide::PosX);
   EXPECT_FALSE(f.feasible);
   EXPECT_TRUE(contains(f.reason, "empty")) << f.reason;
   Obb flat = can.obb;
   flat.extents.z() = 0.0;
-  f = host.grasp().evaluate(can.model, flat, ObbSide::PosX);
+  f = host.get<GraspEvaluator>().evaluate(can.model, flat, ObbSide::PosX);
   EXPECT_FALSE(f.feasible);
   EXPECT_TRUE(contains(f.reason, "extents")) << f.reason;
 }
 
 TEST(ParallelJaw, CrossKeyRulesAreConfigErrors) {
   try {
-    FeasibilityHost host(graspConfig("max_opening: 0.05, clearance: 0.06"));
+    PluginHost host(graspConfig("max_opening: 0.05, clearance: 0.06"));
     FAIL() << "a clearance wider than the opening was accepted";
   } catch (const Error& e) {
     EXPECT_TRUE(contains(e.what(), "clearance")) << e.what();
   }
-  EXPECT_THROW(FeasibilityHost(graspConfig("max_opening: 0.05, clearance: 0.01, patch_depth: 0.03")), Error);
+  EXPECT_THROW(PluginHost(graspConfig("max_opening: 0.05, clearance: 0.01, patch_depth: 0.03")), Error);
 }
 
 // ---------------------------------------------------------------- obb_center
 
 TEST(ObbCenter, AcceptsABoxsBigFaces) {
-  FeasibilityHost host(stabilityConfig("obb_center"));
+  PluginHost host(stabilityConfig("obb_center"));
   const Scene box = boxOnTable({0.2, 0.3, 0.1});
   for (ObbSide side : {ObbSide::NegZ, ObbSide::PosZ}) {
-    const Feasibility f = host.stability().evaluate(box.model, box.obb, side, box.obb.T_W_B.translation());
+    const Feasibility f = host.get<StabilityChecker>().evaluate(box.model, box.obb, side, box.obb.T_W_B.translation());
     EXPECT_TRUE(f.feasible) << toString(side) << ": " << f.reason;
     // The centre lies 0.1 m inside a 0.2 x 0.3 face: margin / (½ √0.06) = 0.816.
     EXPECT_NEAR(f.score, 0.1 / (0.5 * std::sqrt(0.06)), 0.01);
@@ -324,25 +276,25 @@ TEST(ObbCenter, AcceptsABoxsBigFaces) {
 }
 
 TEST(ObbCenter, RefusesTheFacesOfAnLBlockOntoWhichTheCentreDoesNotProject) {
-  FeasibilityHost host(stabilityConfig("obb_center"));
+  PluginHost host(stabilityConfig("obb_center"));
   const Scene l = lBlock();
   const Eigen::Vector3d centre = l.obb.T_W_B.translation();
   // -X: only the foot's end (z 0..0.04 of 0.16); +Z: only the post's top (x 0.16..0.20 of 0.20).
   const std::pair<ObbSide, std::string> refused[] = {{ObbSide::NegX, "0.040"}, {ObbSide::PosZ, "0.060"}};
   for (const auto& [side, distance] : refused) {
-    const Feasibility f = host.stability().evaluate(l.model, l.obb, side, centre);
+    const Feasibility f = host.get<StabilityChecker>().evaluate(l.model, l.obb, side, centre);
     EXPECT_FALSE(f.feasible) << toString(side);
     EXPECT_TRUE(contains(f.reason, "the OBB centre projects " + distance + " m outside")) << toString(side) << ": " << f.reason;
   }
   // The post's outer face and the bottom cover the whole side.
   for (ObbSide side : {ObbSide::PosX, ObbSide::NegZ})
-    EXPECT_TRUE(host.stability().evaluate(l.model, l.obb, side, centre).feasible) << toString(side);
+    EXPECT_TRUE(host.get<StabilityChecker>().evaluate(l.model, l.obb, side, centre).feasible) << toString(side);
 }
 
 TEST(ObbCenter, RefusesATinyPatch) {
-  FeasibilityHost host(stabilityConfig("obb_center"));
+  PluginHost host(stabilityConfig("obb_center"));
   const Cone c = cone(false);  // the tip: a patch of radius ≈ 1.7 mm
-  const Feasibility f = host.stability().evaluate(c.scene.model, c.scene.obb, ObbSide::PosZ, c.centre_of_mass);
+  const Feasibility f = host.get<StabilityChecker>().evaluate(c.scene.model, c.scene.obb, ObbSide::PosZ, c.centre_of_mass);
   EXPECT_FALSE(f.feasible);
   EXPECT_TRUE(contains(f.reason, "at least 0.00100 m^2")) << f.reason;
 }
@@ -350,24 +302,24 @@ TEST(ObbCenter, RefusesATinyPatch) {
 TEST(ObbCenter, TheHiddenSideTheBoxStandsOnCountsByItsFootprint) {
   const Scene seen = boxSeenFromMinusX({0.128, 0.257, 0.119});
   const Eigen::Vector3d centre = seen.obb.T_W_B.translation();
-  FeasibilityHost footprint(stabilityConfig("obb_center"));
-  const Feasibility f = footprint.stability().evaluate(seen.model, seen.obb, ObbSide::NegZ, centre);
+  PluginHost footprint(stabilityConfig("obb_center"));
+  const Feasibility f = footprint.get<StabilityChecker>().evaluate(seen.model, seen.obb, ObbSide::NegZ, centre);
   EXPECT_TRUE(f.feasible) << f.reason;
   EXPECT_TRUE(contains(f.reason, "stands on the table now")) << f.reason;
-  FeasibilityHost refuse(stabilityConfig("obb_center", "hidden_support: refuse"));
-  EXPECT_FALSE(refuse.stability().evaluate(seen.model, seen.obb, ObbSide::NegZ, centre).feasible);
+  PluginHost refuse(stabilityConfig("obb_center", "hidden_support: refuse"));
+  EXPECT_FALSE(refuse.get<StabilityChecker>().evaluate(seen.model, seen.obb, ObbSide::NegZ, centre).feasible);
 }
 
 // ---------------------------------------------------------------- support_polygon
 
 TEST(SupportPolygon, AcceptsAConeOnItsBaseAndRefusesItOnItsTip) {
-  FeasibilityHost host(stabilityConfig("support_polygon"));
+  PluginHost host(stabilityConfig("support_polygon"));
   const Cone c = cone(false);
-  const Feasibility base = host.stability().evaluate(c.scene.model, c.scene.obb, ObbSide::NegZ, c.centre_of_mass);
+  const Feasibility base = host.get<StabilityChecker>().evaluate(c.scene.model, c.scene.obb, ObbSide::NegZ, c.centre_of_mass);
   EXPECT_TRUE(base.feasible) << base.reason;
   EXPECT_TRUE(contains(base.reason, "the centre of mass 0.050 m inside")) << base.reason;  // the base radius
   EXPECT_EQ(base.score, 1.0);
-  const Feasibility tip = host.stability().evaluate(c.scene.model, c.scene.obb, ObbSide::PosZ, c.centre_of_mass);
+  const Feasibility tip = host.get<StabilityChecker>().evaluate(c.scene.model, c.scene.obb, ObbSide::PosZ, c.centre_of_mass);
   EXPECT_FALSE(tip.feasible);
   EXPECT_EQ(tip.score, 0.0);
   EXPECT_TRUE(contains(tip.reason, "it must lie at least 0.005 m inside (min_margin)")) << tip.reason;
@@ -375,28 +327,28 @@ TEST(SupportPolygon, AcceptsAConeOnItsBaseAndRefusesItOnItsTip) {
 
 TEST(SupportPolygon, RefusesAConeStandingOnItsTipOnTheTable) {
   // The tip is seen where it touches the table: the footprint rule does not apply.
-  FeasibilityHost host(stabilityConfig("support_polygon"));
+  PluginHost host(stabilityConfig("support_polygon"));
   const Cone c = cone(true);
-  const Feasibility f = host.stability().evaluate(c.scene.model, c.scene.obb, ObbSide::NegZ, c.centre_of_mass);
+  const Feasibility f = host.get<StabilityChecker>().evaluate(c.scene.model, c.scene.obb, ObbSide::NegZ, c.centre_of_mass);
   EXPECT_FALSE(f.feasible);
   EXPECT_TRUE(contains(f.reason, "points within contact_band 0.005 m of -Z")) << f.reason;
 }
 
 TEST(SupportPolygon, ACentreOfMassOutsideTheContactsTips) {
-  FeasibilityHost host(stabilityConfig("support_polygon"));
+  PluginHost host(stabilityConfig("support_polygon"));
   const Scene box = boxOnTable({0.2, 0.3, 0.1});
-  const Feasibility f = host.stability().evaluate(box.model, box.obb, ObbSide::NegZ, Eigen::Vector3d(0.13, 0, 0.05));
+  const Feasibility f = host.get<StabilityChecker>().evaluate(box.model, box.obb, ObbSide::NegZ, Eigen::Vector3d(0.13, 0, 0.05));
   EXPECT_FALSE(f.feasible);
   EXPECT_TRUE(contains(f.reason, "the centre of mass projects 0.030 m outside")) << f.reason;
-  const Feasibility edge = host.stability().evaluate(box.model, box.obb, ObbSide::NegZ, Eigen::Vector3d(0.098, 0, 0.05));
+  const Feasibility edge = host.get<StabilityChecker>().evaluate(box.model, box.obb, ObbSide::NegZ, Eigen::Vector3d(0.098, 0, 0.05));
   EXPECT_FALSE(edge.feasible) << "2 mm inside is less than min_margin 5 mm";
 }
 
 TEST(SupportPolygon, ScoreGrowsWithTheMargin) {
-  FeasibilityHost host(stabilityConfig("support_polygon"));
+  PluginHost host(stabilityConfig("support_polygon"));
   const Scene box = boxOnTable({0.2, 0.3, 0.1});
-  const Feasibility centre = host.stability().evaluate(box.model, box.obb, ObbSide::NegZ, Eigen::Vector3d(0, 0, 0.05));
-  const Feasibility off = host.stability().evaluate(box.model, box.obb, ObbSide::NegZ, Eigen::Vector3d(0.06, 0, 0.05));
+  const Feasibility centre = host.get<StabilityChecker>().evaluate(box.model, box.obb, ObbSide::NegZ, Eigen::Vector3d(0, 0, 0.05));
+  const Feasibility off = host.get<StabilityChecker>().evaluate(box.model, box.obb, ObbSide::NegZ, Eigen::Vector3d(0.06, 0, 0.05));
   ASSERT_TRUE(centre.feasible && off.feasible) << centre.reason << " / " << off.reason;
   EXPECT_NEAR(off.score, 0.04 / (0.5 * std::sqrt(0.06)), 0.01);
   EXPECT_GT(centre.score, off.score);
@@ -404,23 +356,23 @@ TEST(SupportPolygon, ScoreGrowsWithTheMargin) {
 
 TEST(StabilityCheckers, DegenerateInputsAreInfeasibleWithAReason) {
   for (const char* plugin : {"obb_center", "support_polygon"}) {
-    FeasibilityHost host(stabilityConfig(plugin));
+    PluginHost host(stabilityConfig(plugin));
     const Scene box = boxOnTable({0.2, 0.3, 0.1});
-    Feasibility f = host.stability().evaluate(PointCloud{}, box.obb, ObbSide::NegZ, Eigen::Vector3d::Zero());
+    Feasibility f = host.get<StabilityChecker>().evaluate(PointCloud{}, box.obb, ObbSide::NegZ, Eigen::Vector3d::Zero());
     EXPECT_FALSE(f.feasible) << plugin;
     EXPECT_TRUE(contains(f.reason, "empty")) << plugin << ": " << f.reason;
     PointCloud nan_only;
     nan_only.xyz.assign(10, Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN()));
-    f = host.stability().evaluate(nan_only, box.obb, ObbSide::NegZ, Eigen::Vector3d::Zero());
+    f = host.get<StabilityChecker>().evaluate(nan_only, box.obb, ObbSide::NegZ, Eigen::Vector3d::Zero());
     EXPECT_FALSE(f.feasible) << plugin;
     EXPECT_TRUE(contains(f.reason, "finite")) << plugin << ": " << f.reason;
   }
 }
 
 TEST(StabilityCheckers, TableToleranceBelowTheBandIsAConfigError) {
-  EXPECT_THROW(FeasibilityHost(stabilityConfig("support_polygon", "contact_band: 0.02, table_tolerance: 0.01")), Error);
-  EXPECT_THROW(FeasibilityHost(stabilityConfig("obb_center", "flat_tolerance: 0.02, table_tolerance: 0.01")), Error);
-  EXPECT_NO_THROW(FeasibilityHost(stabilityConfig("obb_center", "flat_tolerance: 0.02, hidden_support: refuse")));
+  EXPECT_THROW(PluginHost(stabilityConfig("support_polygon", "contact_band: 0.02, table_tolerance: 0.01")), Error);
+  EXPECT_THROW(PluginHost(stabilityConfig("obb_center", "flat_tolerance: 0.02, table_tolerance: 0.01")), Error);
+  EXPECT_NO_THROW(PluginHost(stabilityConfig("obb_center", "flat_tolerance: 0.02, hidden_support: refuse")));
 }
 
 // ---------------------------------------------------------------- a simulated view
@@ -446,26 +398,26 @@ TEST(SimulatedView, TheMilkBoxsFirstViewIsJudgedLikeTheBox) {
 
 
   // The fingers close across x (0.128 m) from ±Y and the top; across y (0.257 m) from ±X they cannot.
-  FeasibilityHost grasp(graspConfig());
+  PluginHost grasp(graspConfig());
   for (ObbSide side : {ObbSide::PosY, ObbSide::NegY, ObbSide::PosZ}) {
-    const Feasibility f = grasp.grasp().evaluate(view.object_W, obb, side);
+    const Feasibility f = grasp.get<GraspEvaluator>().evaluate(view.object_W, obb, side);
     EXPECT_TRUE(f.feasible) << toString(side) << ": " << f.reason;
   }
   for (ObbSide side : {ObbSide::PosX, ObbSide::NegX}) {
-    const Feasibility f = grasp.grasp().evaluate(view.object_W, obb, side);
+    const Feasibility f = grasp.get<GraspEvaluator>().evaluate(view.object_W, obb, side);
     EXPECT_FALSE(f.feasible);
     EXPECT_TRUE(contains(f.reason, "m across the fingers (box y)")) << f.reason;
   }
   // It stands on its hidden bottom now and on its seen top; a side whose face was not
   // seen (only a few stray points near it) is refused, not guessed.
   for (const char* plugin : {"obb_center", "support_polygon"}) {
-    FeasibilityHost host(stabilityConfig(plugin));
+    PluginHost host(stabilityConfig(plugin));
     const Eigen::Vector3d centre = obb.T_W_B.translation();
-    const Feasibility bottom = host.stability().evaluate(view.object_W, obb, ObbSide::NegZ, centre);
+    const Feasibility bottom = host.get<StabilityChecker>().evaluate(view.object_W, obb, ObbSide::NegZ, centre);
     EXPECT_TRUE(bottom.feasible) << plugin << ": " << bottom.reason;
     EXPECT_TRUE(contains(bottom.reason, "stands on the table now")) << bottom.reason;
-    EXPECT_TRUE(host.stability().evaluate(view.object_W, obb, ObbSide::PosZ, centre).feasible) << plugin;
-    const Feasibility unseen = host.stability().evaluate(view.object_W, obb, ObbSide::PosX, centre);
+    EXPECT_TRUE(host.get<StabilityChecker>().evaluate(view.object_W, obb, ObbSide::PosZ, centre).feasible) << plugin;
+    const Feasibility unseen = host.get<StabilityChecker>().evaluate(view.object_W, obb, ObbSide::PosX, centre);
     EXPECT_FALSE(unseen.feasible) << plugin << ": " << unseen.reason;
   }
 }

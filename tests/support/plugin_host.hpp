@@ -18,7 +18,8 @@ namespace aom::test {
 
 class PluginHost {
  public:
-  explicit PluginHost(const std::string& yaml) {
+  /// `console_level`: what the run log prints (a benchmark wants only errors).
+  explicit PluginHost(const std::string& yaml, LogLevel console_level = LogLevel::Warn) : log_(console_level) {
     namespace fs = std::filesystem;
     static std::atomic<int> counter{0};
     core::ConfigRequest request;
@@ -32,7 +33,13 @@ class PluginHost {
     run_directory_ =
         (fs::temp_directory_path() / ("aom_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++))).string();
     fs::create_directories(run_directory_);
-    instances_ = std::make_unique<core::InstanceSet>(config, registry_, log_, run_directory_);
+    try {
+      instances_ = std::make_unique<core::InstanceSet>(config, registry_, log_, run_directory_);
+    } catch (...) {  // a plugin refused its config: no destructor will run
+      std::error_code ignored;
+      fs::remove_all(run_directory_, ignored);
+      throw;
+    }
   }
   ~PluginHost() {
     instances_.reset();
@@ -61,7 +68,7 @@ class PluginHost {
  private:
   std::string run_directory_;
   core::PluginRegistry registry_;
-  core::RunLog log_{LogLevel::Warn};
+  core::RunLog log_;
   std::unique_ptr<core::InstanceSet> instances_;
 };
 

@@ -10,6 +10,22 @@
 // Carrying: u' = M u, v' = R v (M = history.last_motion_W, new = M old); re-chosen
 // when the turn was too small, the point is unreachable or off the cloud, or it
 // is no longer on the left of the object's image extent.
+//
+// On top of the method (a real table is not endless; measured on the milk box
+// in the simulated world, tests/planning/push_planner_test.cpp):
+// - In place: each left-face push also shoves the object ~30 mm away from the
+//   camera, so after ~15 pushes it left the arm's reach. The planner keeps an
+//   anchor (the footprint centre where the loop started); when the method's push
+//   would leave the object more than max_drift from it (predicted with the last
+//   push's displacement), it pushes a side of the footprint rectangle (the top
+//   face shows the sides the camera cannot see) back towards the anchor, near
+//   the end that turns the object the same way: the correction turns it too,
+//   and with the method's push forms a couple.
+// - Lever: a short left face (the box's 128 mm end) turned it 3.5 deg a push
+//   and shoved it 45 mm; with min_lever_ratio the long side next to it is
+//   pushed instead, near its end at the left face (~11 deg a push).
+// - Reach: an unreachable push is replaced by the nearest reachable variant
+//   (other insets and heights on the same face, then the footprint's other sides).
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -18,6 +34,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Eigenvalues>
@@ -74,6 +91,18 @@ struct Segment {
   std::size_t inliers = 0;
 };
 
+/// The object's footprint as a rectangle aligned with the left face: axes[0] is
+/// the face's outward normal, axes[1] runs along it; from every point above the
+/// table band, so the top face contributes the sides the camera does not see.
+struct Footprint {
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  Eigen::Vector2d axes[2] = {Eigen::Vector2d::UnitX(), Eigen::Vector2d::UnitY()};
+  double half[2] = {0.0, 0.0};  // half extents along the axes
+  double left_along = 1.0;      // +1 when the left face's image-left end lies at +axes[1], else -1
+};
+
+double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
+
 class LeftmostEdge final : public PushPlanner {
  public:
   static constexpr const char* kSummary =
@@ -98,6 +127,17 @@ class LeftmostEdge final : public PushPlanner {
         .range(0.0005, 0.2);
     s.real("min_rotation_deg", 5.0, "deg", "a push that turned the object less than this is re-chosen")
         .range(0.0, 90.0);
+    s.real("max_drift", 0.03, "m", "when the method's push would leave the object's footprint centre farther than "
+                                   "this from where the loop started (predicted with the last push's displacement), "
+                                   "push a side back towards the start instead, near the end that keeps the turning "
+                                   "sense; 1 m turns the correction off").range(0.002, 1.0);
+    s.real("min_lever_ratio", 0.6, "", "when the left-face push's lever (its line's distance from the footprint "
+                                       "centre) is below this share of the longest lever of a footprint side that "
+                                       "turns the object the same way and pushes it the same way, push that side "
+                                       "instead: a short left face turns the object little and shoves it far; 0 keeps "
+                                       "the left face always").range(0.0, 1.0);
+    s.flag("try_alternatives", true, "when the chosen push is unreachable, try other insets and heights on the same "
+                                     "face, then the footprint's other sides, before returning it with a warning");
     s.instance("arm", "arm", "", "arm whose motion cost model says whether a push is reachable (empty: skip)");
     return s;
   }
@@ -114,6 +154,9 @@ class LeftmostEdge final : public PushPlanner {
     min_points_ = std::size_t(params.integer("min_points"));
     surface_tolerance_ = params.real("surface_tolerance");
     min_rotation_rad_ = params.real("min_rotation_deg") * kDeg;
+    max_drift_ = params.real("max_drift");
+    min_lever_ratio_ = params.real("min_lever_ratio");
+    try_alternatives_ = params.flag("try_alternatives");
     arm_id_ = params.text("arm");
     if (!arm_id_.empty()) arm_ = &context.instance<Arm>(arm_id_);
   }
@@ -122,27 +165,53 @@ class LeftmostEdge final : public PushPlanner {
     // The planner carries the push it planned; history.previous stands in when this
     // instance planned nothing yet (a resumed loop). Taken out first so that a call
     // that throws leaves no stale point behind.
-    const std::optional<PushAction> previous = carried_ ? carried_ : history.previous;
-    carried_.reset();
-    const ObjectView view = look(frame, object_W);
-    PushPlan plan;
-    if (!history.previous || !previous) {
-      plan = chooseAnew(frame, view, "first push of the loop (no previous push in the history)");
-    } else {
-      const PushAction carried = carry(*previous, history.last_motion_W);
-      const std::string why = whyRechoose(frame, view, carried, history.last_motion_W, history.last_rotation_rad);
-      if (why.empty()) {
-        plan.action = carried;
-        plan.reason = "carried by the last motion: " + describe(frame, view, carried, history.last_rotation_rad);
-      } else {
-        plan = chooseAnew(frame, view, why);
-      }
+    if (history.step == 0) {  // a loop starts: nothing to carry over from the last one
+      carried_.reset();
+      last_corrective_ = false;
     }
+    const std::optional<PushAction> previous = carried_ ? carried_ : history.previous;
+    const bool after_correction = last_corrective_;
+    carried_.reset();
+    last_corrective_ = false;
+    const ObjectView view = look(frame, object_W);
+    const Segment face = fitLeftFace(frame, view);
+    const Footprint footprint = footprintOf(view, face);
+    const std::string anchored = updateAnchor(footprint, history);
+    PushPlan plan = methodPush(frame, view, face, footprint, history, previous, after_correction);
+    // The drift this push would leave, assuming the object moves about as far as
+    // the last push moved it (the milk box: 25-45 mm a push), along the push.
+    const Eigen::Vector2d after = footprint.centre + last_shift_ * plan.action.direction_W.head<2>();
+    const double drift = (footprint.centre - *anchor_).norm(), predicted = (after - *anchor_).norm();
+    if (predicted > max_drift_)
+      if (std::optional<PushPlan> back = correct(view, face, footprint, drift, predicted)) plan = *back;
+    plan.reason += "; " + (anchored.empty() ? "" : anchored + ", ") + "drift " + fixed(1000 * drift, 0) + " mm, " +
+                   fixed(1000 * predicted, 0) + " mm after the method's push (max_drift " +
+                   fixed(1000 * max_drift_, 0) + " mm)";
     carried_ = plan.action;
+    log().debug("push at " + fixed(plan.action.contact_W.x(), 3) + " " + fixed(plan.action.contact_W.y(), 3) + " " +
+                fixed(plan.action.contact_W.z(), 3) + " along " + fixed(plan.action.direction_W.x(), 2) + " " +
+                fixed(plan.action.direction_W.y(), 2) + ": " + plan.reason);
     return plan;
   }
 
  private:
+  /// The method's choice: the carried push while it works, else the left face anew.
+  PushPlan methodPush(const RgbdFrame& frame, const ObjectView& view, const Segment& face, const Footprint& footprint,
+                      const PushHistory& history, const std::optional<PushAction>& previous,
+                      bool after_correction) const {
+    if (!history.previous || !previous)
+      return chooseAnew(view, face, footprint, "first push of the loop (no previous push in the history)");
+    if (after_correction)
+      return chooseAnew(view, face, footprint, "the last push corrected the drift; back to the left face");
+    const PushAction carried = carry(*previous, history.last_motion_W);
+    const std::string why = whyRechoose(frame, view, carried, history.last_motion_W, history.last_rotation_rad);
+    if (!why.empty()) return chooseAnew(view, face, footprint, why);
+    PushPlan plan;
+    plan.action = carried;
+    plan.reason = "carried by the last motion: " + describe(frame, view, carried, history.last_rotation_rad);
+    return plan;
+  }
+
   // --- what the frame shows ---------------------------------------------------
 
   ObjectView look(const RgbdFrame& frame, const PointCloud& cloud) const {
@@ -182,26 +251,73 @@ class LeftmostEdge final : public PushPlanner {
 
   // --- choosing a push anew -----------------------------------------------------
 
-  PushPlan chooseAnew(const RgbdFrame& frame, const ObjectView& view, const std::string& why) const {
-    const Segment segment = fitLeftFace(frame, view);
+  PushPlan chooseAnew(const ObjectView& view, const Segment& segment, const Footprint& footprint,
+                      const std::string& why) const {
     const double height = pushHeight(view);
-    const double half = 0.5 * std::abs(segment.right_end - segment.left_end);
-    const double sign = segment.right_end > segment.left_end ? 1.0 : -1.0;
-    const double s = segment.left_end + sign * std::min(edge_inset_, half);
-    const Eigen::Vector2d xy = segment.centre + s * segment.along;
     PushPlan plan;
     plan.rechosen = true;
-    plan.action.contact_W = {xy.x(), xy.y(), height};
-    plan.action.direction_W = {-segment.normal.x(), -segment.normal.y(), 0.0};
-    plan.action.distance = push_distance_;
+    plan.action = leftFacePush(segment, edge_inset_, height);
+    const double half = 0.5 * std::abs(segment.right_end - segment.left_end);
     plan.reason = "chosen anew: " + why + "; left face fitted on " + std::to_string(segment.inliers) +
                   " points, push " + fixed(1000 * std::min(edge_inset_, half), 0) + " mm from its edge at " +
                   fixed(1000 * height, 0) + " mm";
     if (height < push_height_) plan.reason += " (push_height " + fixed(push_height_, 3) + " m is above 80 % of the "
                                               "object's height " + fixed(view.top, 3) + " m; pushing at half of it)";
+    preferLongerLever(footprint, plan);
     const std::string reach = unreachable(plan.action);
-    if (!reach.empty()) plan.reason += "; warning: " + reach;
+    if (!reach.empty()) replaceUnreachable(plan, reach, leftFaceVariants(view, segment, footprint));
     return plan;
+  }
+
+  /// Measured on the milk box: pushed 20 mm from its edge, the 257 mm side turns
+  /// it ~11 deg a push and moves it ~30 mm, the 128 mm side ~3.5 deg and ~45 mm.
+  /// So when the left face's lever is short against another side's that turns
+  /// the object the same way and pushes it the same way (away from the camera,
+  /// not back at it), push that side near its end at the left face. The side
+  /// need not be seen: the footprint (top face) places it.
+  void preferLongerLever(const Footprint& footprint, PushPlan& plan) const {
+    const double sense = turningSense(footprint, plan.action);
+    const double lever = std::abs(sense);
+    const Side* best = nullptr;
+    const std::vector<Side> sides = sidesOf(footprint, sense, plan.action.contact_W.z());
+    for (const Side& side : sides)
+      if (side.action.direction_W.dot(plan.action.direction_W) >= 0.0 && (best == nullptr || side.lever > best->lever))
+        best = &side;
+    if (best == nullptr || lever >= min_lever_ratio_ * best->lever) return;
+    plan.action = best->action;
+    plan.reason += "; its lever " + fixed(1000 * lever, 0) + " mm is below min_lever_ratio = " +
+                   fixed(min_lever_ratio_, 2) + " of the " + fixed(1000 * best->lever, 0) + " mm of " + best->name +
+                   ", so pushing that (set min_lever_ratio to 0 to keep the left face)";
+  }
+
+  /// The method's push: into the left face, `inset` from its image-left end, at `height`.
+  PushAction leftFacePush(const Segment& segment, double inset, double height) const {
+    const double half = 0.5 * std::abs(segment.right_end - segment.left_end);
+    const double sign = segment.right_end > segment.left_end ? 1.0 : -1.0;
+    const Eigen::Vector2d xy = segment.centre + (segment.left_end + sign * std::min(inset, half)) * segment.along;
+    PushAction action;
+    action.contact_W = {xy.x(), xy.y(), height};
+    action.direction_W = {-segment.normal.x(), -segment.normal.y(), 0.0};
+    action.distance = push_distance_;
+    return action;
+  }
+
+  /// Stand-ins for an unreachable left-face push, nearest first: deeper insets
+  /// and other heights on the same face, then the footprint's sides that turn
+  /// the object the same way, longest lever first.
+  std::vector<std::pair<std::string, PushAction>> leftFaceVariants(const ObjectView& view, const Segment& segment,
+                                                                   const Footprint& footprint) const {
+    std::vector<std::pair<std::string, PushAction>> variants;
+    const double height = pushHeight(view);
+    for (const double z : {height, 0.7 * height, std::min(1.3 * height, 0.8 * view.top)})
+      for (const double inset : {edge_inset_, 2 * edge_inset_, 3 * edge_inset_})
+        variants.push_back({"the left face " + fixed(1000 * inset, 0) + " mm from its edge at " + fixed(1000 * z, 0) +
+                                " mm", leftFacePush(segment, inset, z)});
+    const double sense = turningSense(footprint, leftFacePush(segment, edge_inset_, height));
+    std::vector<Side> sides = sidesOf(footprint, sense, height);
+    std::stable_sort(sides.begin(), sides.end(), [](const Side& a, const Side& b) { return a.lever > b.lever; });
+    for (const Side& side : sides) variants.push_back({side.name, side.action});
+    return variants;
   }
 
   double pushHeight(const ObjectView& view) const {
@@ -348,6 +464,143 @@ class LeftmostEdge final : public PushPlanner {
     for (auto it = std::make_reverse_iterator(start); it != sorted.rend() && lo - *it < kGap; ++it) lo = *it;
   }
 
+  // --- keeping the object in place -------------------------------------------
+
+  /// Rectangle aligned with the left face through the points above the table
+  /// band; quantiles, so that a few flying pixels do not widen it.
+  Footprint footprintOf(const ObjectView& view, const Segment& face) const {
+    Footprint footprint;
+    footprint.axes[0] = face.normal;
+    footprint.axes[1] = face.along;
+    Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+    for (int k = 0; k < 2; ++k) {
+      std::vector<double> positions;
+      for (const auto& p : view.points)
+        if (p.z() >= 0.1 * view.top) positions.push_back(p.head<2>().dot(footprint.axes[k]));
+      const double lo = quantile(positions, 0.005), hi = quantile(positions, 0.995);
+      footprint.half[k] = 0.5 * (hi - lo);
+      centre += 0.5 * (lo + hi) * footprint.axes[k];
+    }
+    footprint.centre = centre;
+    footprint.left_along = face.left_end > face.right_end ? 1.0 : -1.0;
+    return footprint;
+  }
+
+  /// Sets the anchor where each loop starts (history.step 0, or a new
+  /// history.loop: the object stands on a new side where the support change put
+  /// it); a failed push within the loop keeps it. Says when it was set.
+  std::string updateAnchor(const Footprint& footprint, const PushHistory& history) {
+    std::string note;
+    if (!anchor_ || history.step == 0 || history.loop != anchor_loop_) {
+      note = "anchor set where loop " + std::to_string(history.loop + 1) + " starts";
+      anchor_ = footprint.centre;
+      anchor_loop_ = history.loop;
+      last_shift_ = 0.5 * push_distance_;  // a guess until a push was measured: about what the milk box moves
+    } else if (history.previous && last_centre_) {
+      // How far the last push moved the object, for predicting the next one's drift.
+      last_shift_ = std::min((footprint.centre - *last_centre_).norm(), push_distance_);
+    }
+    last_centre_ = footprint.centre;
+    return note;
+  }
+
+  /// One end of one side of the footprint: push into the side, `edge_inset` from that end.
+  struct Side {
+    std::string name;
+    PushAction action;
+    double lever = 0.0;  // m, distance of the push line from the footprint centre
+  };
+
+  /// The four sides' ends whose push turns the object with `sense` (sign of the
+  /// torque about the table normal): with t = z x m along a side of outward
+  /// normal m, the end at +t turns it positively.
+  std::vector<Side> sidesOf(const Footprint& footprint, double sense, double height) const {
+    const bool image_left = footprint.left_along > 0.0;  // is the side at +axes[1] the one at the image-left end?
+    const std::string at_left = "the side at the left face's image-left end", at_other = "the side at its other end";
+    const std::string names[4] = {"the left face's side", "the side opposite the left face",
+                                  image_left ? at_left : at_other, image_left ? at_other : at_left};
+    std::vector<Side> sides;
+    for (int k = 0; k < 4; ++k) {
+      const Eigen::Vector2d m = (k % 2 == 0 ? 1.0 : -1.0) * footprint.axes[k / 2];
+      const Eigen::Vector2d t(-m.y(), m.x());
+      const double offset = footprint.half[k / 2], span = footprint.half[1 - k / 2];
+      const double along = std::max(0.0, span - edge_inset_);
+      const Eigen::Vector2d xy = footprint.centre + offset * m + (sense >= 0.0 ? 1.0 : -1.0) * along * t;
+      Side side;
+      side.name = names[k] + " of the footprint, " + fixed(1000 * std::min(edge_inset_, span), 0) +
+                  " mm from its end";
+      side.action.contact_W = {xy.x(), xy.y(), height};
+      side.action.direction_W = {-m.x(), -m.y(), 0.0};
+      side.action.distance = push_distance_;
+      side.lever = along;
+      sides.push_back(side);
+    }
+    return sides;
+  }
+
+  static double turningSense(const Footprint& footprint, const PushAction& push) {
+    return cross2(push.contact_W.head<2>() - footprint.centre, push.direction_W.head<2>());
+  }
+
+  /// The method's push would leave the object beyond max_drift: push a side
+  /// that pushes back towards the anchor at all, at the end that keeps the
+  /// method's turning sense, so the correction turns the object too. Among
+  /// those, the sides with a lever within 80 % of the longest (a short side
+  /// turns the milk box 3.5 deg and shoves it 45 mm, overshooting), the one
+  /// aimed best; unreachable ones are skipped.
+  std::optional<PushPlan> correct(const ObjectView& view, const Segment& face, const Footprint& footprint,
+                                  double drift, double predicted) {
+    const double height = pushHeight(view);
+    const double sense = turningSense(footprint, leftFacePush(face, edge_inset_, height));
+    const Eigen::Vector2d back = (*anchor_ - footprint.centre).normalized();
+    const auto aim = [&](const Side& side) { return side.action.direction_W.head<2>().dot(back); };
+    std::vector<Side> sides = sidesOf(footprint, sense, height);
+    double longest = 0.0;
+    for (const Side& side : sides)
+      if (aim(side) > 0.0) longest = std::max(longest, side.lever);
+    const auto rank = [&](const Side& side) { return (aim(side) > 0.0) + (side.lever >= 0.8 * longest); };
+    std::stable_sort(sides.begin(), sides.end(), [&](const Side& a, const Side& b) {
+      return rank(a) != rank(b) ? rank(a) > rank(b) : aim(a) > aim(b);
+    });
+    PushPlan plan;
+    plan.rechosen = true;
+    plan.action = sides.front().action;
+    plan.reason = "chosen anew: drift correction: the footprint centre is " + fixed(1000 * drift, 0) +
+                  " mm from where the loop started and the method's push would leave it " + fixed(1000 * predicted, 0) +
+                  " mm away, beyond max_drift = " + fixed(1000 * max_drift_, 0) +
+                  " mm (raise it to push back less often); pushing " + sides.front().name + ", back towards the start";
+    const std::string reach = unreachable(plan.action);
+    if (!reach.empty()) {
+      std::vector<std::pair<std::string, PushAction>> others;
+      for (std::size_t i = 1; i < sides.size(); ++i)
+        if (aim(sides[i]) > 0.0) others.push_back({sides[i].name, sides[i].action});
+      replaceUnreachable(plan, reach, others);
+    }
+    // Only when it would end nearer the start than the method's push (not so
+    // when the object is at the start and every push moves it beyond max_drift).
+    const Eigen::Vector2d after = footprint.centre + last_shift_ * plan.action.direction_W.head<2>();
+    if (!((after - *anchor_).norm() < predicted) || !unreachable(plan.action).empty()) return std::nullopt;
+    last_corrective_ = true;
+    return plan;
+  }
+
+  /// Replaces an unreachable plan's push with the first reachable alternative;
+  /// when none is (or try_alternatives is off), keeps it and says so.
+  void replaceUnreachable(PushPlan& plan, const std::string& reach,
+                          const std::vector<std::pair<std::string, PushAction>>& alternatives) const {
+    if (try_alternatives_)
+      for (const auto& [name, action] : alternatives)
+        if (unreachable(action).empty()) {
+          plan.action = action;
+          plan.reason += "; " + reach + ", so pushing " + name + " instead (reachable)";
+          return;
+        }
+    plan.reason += "; warning: " + reach + (try_alternatives_ ? " and none of " + std::to_string(alternatives.size()) +
+                                                                    " alternatives is reachable; move the object "
+                                                                    "or the arm's base"
+                                                              : " (try_alternatives is off)");
+  }
+
   // --- carrying the last push -------------------------------------------------
 
   /// The last push moved with the object: u' = M u, v' = R v kept on the table.
@@ -418,11 +671,18 @@ class LeftmostEdge final : public PushPlanner {
 
   double push_height_ = 0.06, push_distance_ = 0.05, edge_inset_ = 0.02, left_fraction_ = 0.3;
   double segment_fraction_ = 0.2, fit_tolerance_ = 0.004, surface_tolerance_ = 0.01, min_rotation_rad_ = 5 * kDeg;
+  double max_drift_ = 0.03, min_lever_ratio_ = 0.6;
+  bool try_alternatives_ = true;
   int iterations_ = 200;
   std::size_t min_points_ = 30;
   std::string arm_id_;
   const Arm* arm_ = nullptr;
   std::optional<PushAction> carried_;  // the push planned last, carried by the next call's motion
+  bool last_corrective_ = false;       // the push planned last corrected the drift: the next one is chosen anew
+  std::optional<Eigen::Vector2d> anchor_;       // footprint centre where the loop started
+  std::optional<Eigen::Vector2d> last_centre_;  // footprint centre at the last call
+  int anchor_loop_ = 0;                         // history.loop the anchor belongs to
+  double last_shift_ = 0.025;  // m the last push moved the footprint centre; before any, half of push_distance
 };
 
 }  // namespace

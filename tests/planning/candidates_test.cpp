@@ -339,6 +339,7 @@ TEST(CompleteMap, EveryThetaIsZeroAndTheRunStops) {
 TEST(Termination, NamesWhichRuleStopped) {
   planning::VoxelCounts counts;
   counts.ocplane = 500;
+  counts.empty = 100000;  // 0.5 % of the map unseen: not complete
   CandidateEvaluation valid;
   valid.theta = 0.2;
   EXPECT_FALSE(planning::decideTermination({valid}, counts, 1).stop);
@@ -347,6 +348,10 @@ TEST(Termination, NamesWhichRuleStopped) {
             std::string::npos);
   counts.ocplane = 3;
   EXPECT_NE(planning::decideTermination({valid}, counts, 1).reason.find("min_ocplane_voxels"), std::string::npos);
+  counts.ocplane = 90;  // 0.09 % of the map
+  EXPECT_TRUE(planning::decideTermination({valid}, counts, 1).stop);
+  counts.ocplane = 120;  // 0.12 %
+  EXPECT_FALSE(planning::decideTermination({valid}, counts, 1).stop);
 }
 
 TEST(Candidates, AnEmptyModelIsANamedError) {

@@ -74,7 +74,9 @@ class Host {
   std::unique_ptr<core::InstanceSet> instances_;
 };
 
-const std::string kPlanner = "push_planner: {plugin: leftmost_edge}\n";
+// The method's rule alone: min_lever_ratio 0 keeps the left face even when it
+// is the box's short side (the default then pushes a long side; tested below).
+const std::string kPlanner = "push_planner: {plugin: leftmost_edge, min_lever_ratio: 0}\n";
 
 /// plan() with a plugin's exception turned into a std::runtime_error: the
 /// plugin's own exception object dies with its library when the host unwinds.
@@ -191,6 +193,37 @@ TEST(LeftmostEdge, PushesTheFaceAtTheLeftSilhouetteEdgeOfTheMilkBox) {
   }
 }
 
+TEST(LeftmostEdge, PushesALongSideNearTheLeftFaceWhenTheLeftFaceIsShort) {
+  int short_left = 0;
+  for (const double yaw : {-60.0, -25.0, 0.0, 30.0, 60.0, 90.0}) {
+    const TruthFrame& f = milkBoxAt(yaw);
+    Host method(kPlanner), host("push_planner: {plugin: leftmost_edge}\n");
+    const PushPlan left = planWith(method, f.frame, f.object_W, PushHistory{});
+    const PushPlan plan = planWith(host, f.frame, f.object_W, PushHistory{});
+    SCOPED_TRACE("yaw " + std::to_string(yaw) + " deg: " + plan.reason);
+    double distance = 0.0;
+    const Eigen::Vector3d p_O = f.T_W_O.inverse() * plan.action.contact_W;
+    const Face& face = nearestFace(p_O, &distance);
+    if (&leftFace(f) == &face && face.half_span == kHalfY) {  // a long left face: the method's push, unchanged
+      EXPECT_EQ(plan.action.contact_W, left.action.contact_W);
+      continue;
+    }
+    ++short_left;
+    EXPECT_EQ(face.half_span, kHalfY) << "a long side (257 mm) instead of the short left face";
+    EXPECT_LT(distance, 0.006) << "m from the true face plane (placed by the footprint)";
+    EXPECT_GT(-plan.action.direction_W.dot(f.T_W_O.linear() * face.normal_O), std::cos(5 * kDeg)) << "into it";
+    EXPECT_NEAR(std::abs(p_O.dot(Eigen::Vector3d::UnitZ().cross(face.normal_O))), kHalfY - 0.02, 0.01)
+        << "m along the side: edge_inset from its end";
+    const Eigen::Vector2d centre = f.T_W_O.translation().head<2>();
+    const auto torque = [&](const PushAction& a) {
+      const Eigen::Vector2d r = a.contact_W.head<2>() - centre;
+      return r.x() * a.direction_W.y() - r.y() * a.direction_W.x();
+    };
+    EXPECT_GT(torque(plan.action) * torque(left.action), 0.0) << "turns the box the same way as the method's push";
+  }
+  EXPECT_GT(short_left, 0) << "no view had the short face at the left";
+}
+
 TEST(LeftmostEdge, UsesTheSegmentersNormalsAndGivesTheSameAnswerTwice) {
   const TruthFrame& f = milkBoxAt(-25.0);
   Host host(kPlanner + "segmenter: {plugin: table_cluster}\n");
@@ -213,6 +246,7 @@ PushHistory historyOf(const PushPlan& last, const Pose3& motion_W, double rotati
   history.previous = last.action;
   history.last_motion_W = motion_W;
   history.last_rotation_rad = rotation_rad;
+  history.step = 1;  // a push was made in this loop
   return history;
 }
 
@@ -226,7 +260,7 @@ TruthFrame captureTruth(const Host& host) {
 
 TEST(LeftmostEdge, PlannedPushesTurnTheBoxAndTheCarriedPointStaysOnTheSameBodyPoint) {
   Host host("world: {plugin: mujoco_world, paper_sheets: 0}\narm: {plugin: sim_arm}\n"
-            "camera: {plugin: sim_kinect_v1}\npush_planner: {plugin: leftmost_edge, arm: arm}\n");
+            "camera: {plugin: sim_kinect_v1}\npush_planner: {plugin: leftmost_edge, arm: arm, max_drift: 1.0}\n");
   TruthFrame before = captureTruth(host);
   PushPlan plan = planWith(host, before.frame, before.object_W, PushHistory{});
   expectOnTheLeftFace(before, plan, yawOf(before.T_W_O) / kDeg);
@@ -252,6 +286,65 @@ TEST(LeftmostEdge, PlannedPushesTurnTheBoxAndTheCarriedPointStaysOnTheSameBodyPo
     before = after;
   }
   EXPECT_GT(std::abs(total), 25 * kDeg) << "three pushes at the same body point keep turning the box";
+}
+
+/// One rotation loop of the milk box as the pipeline runs it, but with the
+/// history from the true motion: capture, segment (table_cluster), plan, push
+/// (sim arm), until the box has turned 360 deg or `max_pushes` were made.
+struct LoopFigures {
+  double turned_deg = 0.0;  // signed sum of the true yaw steps
+  int pushes = 0, unreachable = 0, failed = 0, rechosen = 0;
+  double max_drift = 0.0;  // m, largest distance of the box centre from its start, on the table
+};
+
+LoopFigures runLoop(const Host& host, int max_pushes) {
+  LoopFigures figures;
+  TruthFrame before = captureTruth(host);
+  const Eigen::Vector2d start = before.T_W_O.translation().head<2>();
+  Segmenter& segmenter = host.get<Segmenter>();
+  Segmentation seg = segmenter.segment(before.frame, {});
+  PushHistory history;
+  const MotionCostModel* cost = host.get<Arm>().motionCost();
+  while (std::abs(figures.turned_deg) < 360.0 && figures.pushes < max_pushes) {
+    if (!seg.found)
+      throw Error("the segmenter lost the box after " + std::to_string(figures.pushes) + " pushes: " + seg.reason);
+    history.step = figures.pushes;  // as the pipeline numbers them (loop stays 0)
+    const PushPlan plan = planWith(host, before.frame, seg.object_W, history);
+    figures.rechosen += plan.rechosen;
+    const MotionEstimate reach = cost->estimatePush(plan.action);
+    if (!reach.reachable) ++figures.unreachable, std::cout << "[ loop ] unreachable: " << plan.reason << "\n";
+    const ActionResult pushed = host.get<Arm>().push(plan.action);
+    ++figures.pushes;
+    const TruthFrame after = captureTruth(host);
+    const double turned = std::remainder(yawOf(after.T_W_O) - yawOf(before.T_W_O), 2 * M_PI);
+    const double drift = (after.T_W_O.translation().head<2>() - start).norm();
+    figures.max_drift = std::max(figures.max_drift, drift);
+    std::cout << "[ loop ] push " << figures.pushes << ": turned " << turned / kDeg << " deg, drift "
+              << 1000 * drift << " mm; " << plan.reason << "\n";
+    if (!pushed.success) {  // as the pipeline does: no history after a failed push
+      ++figures.failed, history = {};
+      std::cout << "[ loop ] push failed: " << pushed.message << "\n";
+    } else {
+      figures.turned_deg += turned / kDeg;
+      history = historyOf(plan, after.T_W_O * before.T_W_O.inverse(), turned);
+    }
+    seg = segmenter.segment(after.frame, {seg.centroid_W});
+    before = after;
+  }
+  return figures;
+}
+
+TEST(LeftmostEdge, TurnsTheMilkBoxAFullLoopInPlace) {
+  Host host("seed: 7\nworld: {plugin: mujoco_world}\narm: {plugin: sim_arm}\ncamera: {plugin: sim_kinect_v1}\n"
+            "segmenter: {plugin: table_cluster}\npush_planner: {plugin: leftmost_edge, arm: arm}\n");
+  const LoopFigures loop = runLoop(host, 45);
+  std::cout << "[ loop ] turned " << loop.turned_deg << " deg in " << loop.pushes << " pushes (" << loop.rechosen
+            << " chosen anew), " << loop.unreachable << " unreachable, " << loop.failed << " failed, drift up to "
+            << 1000 * loop.max_drift << " mm\n";
+  EXPECT_GE(std::abs(loop.turned_deg), 360.0) << "within 45 pushes";
+  EXPECT_EQ(loop.unreachable, 0);
+  EXPECT_EQ(loop.failed, 0);
+  EXPECT_LE(loop.max_drift, 0.05) << "m from where the box started";
 }
 
 TEST(LeftmostEdge, LowersAPushHeightAboveTheObjectToHalfItsHeight) {
@@ -345,6 +438,83 @@ TEST(LeftmostEdge, RechoosesWhenTheArmCannotReachTheCarriedPoint) {
   const PushPlan next = planWith(host, f.frame, f.object_W, historyOf(first, far, 20 * kDeg));
   EXPECT_TRUE(next.rechosen);
   EXPECT_NE(next.reason.find("unreachable: arm 'arm'"), std::string::npos) << next.reason;
+}
+
+/// The cloud moved by `offset` on the table, its pixels dropped (columns then come from projection).
+PointCloud shifted(const PointCloud& cloud, const Eigen::Vector3d& offset) {
+  PointCloud moved = cloud;
+  for (auto& p : moved.xyz) p += offset.cast<float>();
+  moved.pixel.clear();
+  return moved;
+}
+
+TEST(LeftmostEdge, PushesTheObjectBackWhenThePushWouldLeaveItBeyondMaxDrift) {
+  Host host("push_planner: {plugin: leftmost_edge}\n");
+  const TruthFrame& f = milkBoxAt(0.0);
+  const PushPlan first = planWith(host, f.frame, f.object_W, PushHistory{});
+  EXPECT_NE(first.reason.find("anchor set where loop 1 starts"), std::string::npos) << first.reason;
+  // The push moved the box 40 mm away from the camera without turning it (a
+  // made-up motion, to isolate the drift rule).
+  Pose3 motion = Pose3::Identity();
+  motion.translation() = Eigen::Vector3d(0.04, 0.0, 0.0);
+  const PointCloud moved = shifted(f.object_W, motion.translation());
+  const PushPlan next = planWith(host, f.frame, moved, historyOf(first, motion, 10 * kDeg));
+  SCOPED_TRACE(next.reason);
+  EXPECT_TRUE(next.rechosen);
+  EXPECT_NE(next.reason.find("drift correction"), std::string::npos);
+  EXPECT_NE(next.reason.find("beyond max_drift = 30 mm"), std::string::npos) << "names the value and the rule";
+  EXPECT_LT(next.action.direction_W.x(), -std::cos(30 * kDeg)) << "back towards the camera, where the box started";
+  EXPECT_GT(next.action.contact_W.x(), f.T_W_O.translation().x() + 0.04 + kHalfX - 0.006)
+      << "on the side facing away from the start (the far side, placed by the footprint)";
+  const Eigen::Vector2d centre = f.T_W_O.translation().head<2>();
+  const Eigen::Vector2d r = next.action.contact_W.head<2>() - (centre + Eigen::Vector2d(0.04, 0));
+  const Eigen::Vector2d r0 = first.action.contact_W.head<2>() - centre;
+  const auto torque = [](const Eigen::Vector2d& a, const Eigen::Vector3d& d) { return a.x() * d.y() - a.y() * d.x(); };
+  EXPECT_GT(torque(r, next.action.direction_W) * torque(r0, first.action.direction_W), 0.0)
+      << "the correction turns the box the same way as the method's push";
+  const PushPlan after = planWith(host, f.frame, f.object_W, historyOf(next, motion.inverse(), 10 * kDeg));
+  EXPECT_NE(after.reason.find("the last push corrected the drift; back to the left face"), std::string::npos)
+      << after.reason;
+  Host off("push_planner: {plugin: leftmost_edge, max_drift: 1.0}\n");
+  planWith(off, f.frame, f.object_W, PushHistory{});
+  EXPECT_EQ(planWith(off, f.frame, moved, historyOf(first, motion, 10 * kDeg)).reason.find("drift correction"),
+            std::string::npos)
+      << "max_drift 1 m turns the correction off";
+}
+
+TEST(LeftmostEdge, KeepsTheAnchorAfterAFailedPushAndSetsItAnewWithEachLoop) {
+  Host host("push_planner: {plugin: leftmost_edge}\n");
+  const TruthFrame& f = milkBoxAt(0.0);
+  planWith(host, f.frame, f.object_W, PushHistory{});
+  PushHistory failed;  // what the pipeline passes after a failed push: no previous push, step 3 of loop 1
+  failed.step = 3;
+  const PushPlan kept = planWith(host, f.frame, shifted(f.object_W, {0.05, 0, 0}), failed);
+  EXPECT_NE(kept.reason.find("drift correction"), std::string::npos) << "the anchor stays: " << kept.reason;
+  PushHistory next_loop;  // loop 2 starts where the support change put the object
+  next_loop.loop = 1;
+  const PushPlan moved = planWith(host, f.frame, shifted(f.object_W, {0.05, 0.1, 0}), next_loop);
+  EXPECT_NE(moved.reason.find("anchor set where loop 2 starts"), std::string::npos) << moved.reason;
+  EXPECT_EQ(moved.reason.find("drift correction"), std::string::npos) << moved.reason;
+}
+
+TEST(LeftmostEdge, ReplacesAnUnreachablePushWithAReachableOne) {
+  // From 0.8 m the WAM cannot reach over the box to the camera side (the
+  // method's push), but it reaches the side facing it.
+  const std::string scene = "world: {plugin: mujoco_world, paper_sheets: 0}\ncamera: {plugin: sim_kinect_v1}\n"
+                            "arm: {plugin: sim_arm, base_position: [0.8, 0, 0.3]}\n";
+  Host host(scene + "push_planner: {plugin: leftmost_edge, arm: arm}\n");
+  const TruthFrame f = captureTruth(host);
+  const PushPlan plan = planWith(host, f.frame, f.object_W, PushHistory{});
+  SCOPED_TRACE(plan.reason);
+  EXPECT_NE(plan.reason.find("unreachable: arm 'arm' cannot carry out the push"), std::string::npos);
+  EXPECT_NE(plan.reason.find("instead (reachable)"), std::string::npos);
+  EXPECT_TRUE(host.get<Arm>().motionCost()->estimatePush(plan.action).reachable);
+  EXPECT_LT(plan.action.direction_W.x(), -std::cos(30 * kDeg)) << "the side facing the arm, pushed away from it";
+  Host off(scene + "push_planner: {plugin: leftmost_edge, arm: arm, try_alternatives: false}\n");
+  const PushPlan kept = planWith(off, f.frame, f.object_W, PushHistory{});
+  EXPECT_NE(kept.reason.find("warning: unreachable"), std::string::npos) << kept.reason;
+  EXPECT_NE(kept.reason.find("(try_alternatives is off)"), std::string::npos) << kept.reason;
+  EXPECT_FALSE(off.get<Arm>().motionCost()->estimatePush(kept.action).reachable);
 }
 
 TEST(LeftmostEdge, RefusesEmptyAndNaNOnlyCloudsWithNamedErrors) {

@@ -128,30 +128,40 @@ class Pipeline::Impl {
   LoopRecord rotationLoop(int loop) {
     LoopRecord record;
     record.loop = loop;
-    Capture previous = capture(std::nullopt);
-    keep(record, frameOf(previous, loop, 0));
+    Capture kept = capture(std::nullopt);  // the last kept frame: what the next one registers to
+    keep(record, frameOf(kept, loop, 0));
+    Capture latest = kept;                 // what the camera saw last: what the planner plans on
     PushHistory history;
     int failed = 0;
     const auto loop_start = Clock::now();
     while (std::abs(record.turned_deg) < s_.loop_degrees && record.pushes < s_.max_pushes_per_loop &&
            failed < s_.max_failed_pushes) {
-      const PushPlan plan = p_.push_planner->plan(previous.rgbd, previous.segmentation.object_W, history);
+      history.loop = loop;
+      history.step = record.pushes;
+      const PushPlan plan = p_.push_planner->plan(latest.rgbd, latest.segmentation.object_W, history);
       const ActionResult pushed = p_.arm->push(plan.action);
       ++record.pushes;
-      if (!pushed.success) {
-        ++failed, history = {};
-        log_.warn("loop " + std::to_string(loop + 1) + ": push failed (" + pushed.message + "); planning a new one");
-        continue;
-      }
-      Capture current = capture(previous.segmentation.centroid_W);
-      const InitialGuess guess = p_.features->estimate(previous.rgbd, previous.segmentation.mask, current.rgbd,
-                                                       current.segmentation.mask);
+      Capture current = capture(latest.segmentation.centroid_W);
+      const InitialGuess guess =
+          p_.features->estimate(kept.rgbd, kept.segmentation.mask, current.rgbd, current.segmentation.mask);
       const RegistrationResult reg =
-          p_.registration->align(current.segmentation.object_W, previous.segmentation.object_W, guess.T_previous_current);
-      if (!reg.converged || reg.fitness < s_.min_step_fitness) {
-        ++failed, history = {};
-        log_.warn("loop " + std::to_string(loop + 1) + ": registration fitness " + fixed(reg.fitness, 2) + " < " +
-                  fixed(s_.min_step_fitness, 2) + " (min_step_fitness); frame dropped, planning a new push");
+          p_.registration->align(current.segmentation.object_W, kept.segmentation.object_W, guess.T_previous_current);
+      const bool registered = reg.converged && reg.fitness >= s_.min_step_fitness;
+      if (!pushed.success || !registered) {
+        ++failed;
+        history = {};
+        history.last_failure = pushed.success ? "the frame after it did not register" : pushed.message;
+        const std::string where = "loop " + std::to_string(loop + 1) + ": ";
+        if (!pushed.success && !registered && record.frames.size() >= 3) {
+          log_.warn(where + "push failed (" + pushed.message + ") and the object no longer registers to the last "
+                    "frame: it was disturbed; ending the loop with " + std::to_string(record.frames.size()) + " frames");
+          break;
+        }
+        log_.warn(where + (pushed.success ? "registration fitness " + fixed(reg.fitness, 2) + " < " +
+                                                fixed(s_.min_step_fitness, 2) + " (min_step_fitness); frame dropped"
+                                          : "push failed (" + pushed.message + ")") +
+                  "; planning a new push on what the camera sees now");
+        latest = std::move(current);
         continue;
       }
       failed = 0;
@@ -165,7 +175,8 @@ class Pipeline::Impl {
       edges_.push_back({frame.index - 1, frame.index, reg.T_target_source, reg.information, reg.correspondences});
       keep(record, std::move(frame));
       progress(record, reg, guess, loop_start);
-      previous = std::move(current);
+      kept = std::move(current);
+      latest = kept;
     }
     if (record.frames.size() < 3) throw Error("the loop kept fewer than 3 frames; the object could not be turned");
     return record;
@@ -303,7 +314,7 @@ class Pipeline::Impl {
                          : "; no valid task"));
     if (!decision.stop) return false;
     result.stop_reason = decision.reason;
-    result.complete = record.counts.ocplane < s_.termination.min_ocplane_voxels;
+    result.complete = planning::isComplete(record.counts, s_.termination);
     return true;
   }
 
@@ -346,6 +357,7 @@ class Pipeline::Impl {
       log_.info("support change " + c.factors.task.name() + " (Θ " + fixed(c.theta, 4) + ")");
       last = p_.arm->changeSupport({c.factors.task, record.obb});
       if (last.success) {
+        log_.info("support change done: " + last.message);
         record.chosen_task = c.factors.task.name();
         record.chosen_theta = c.theta;
         record.support_change = last.message;

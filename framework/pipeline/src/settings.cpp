@@ -24,7 +24,9 @@ Settings settingsFrom(const Params& p) {
   s.expected_push_deg = p.real("expected_push_deg");
   s.candidates.expected_push_deg = s.expected_push_deg;
   s.candidates.min_push_width = p.real("min_push_width");
+  s.candidates.max_height_ratio = p.real("max_height_ratio");
   s.termination.min_ocplane_voxels = p.integer("min_ocplane_voxels");
+  s.termination.complete_ocplane_fraction = p.real("complete_ocplane_fraction");
   s.termination.max_loops = int(p.integer("max_loops"));
   s.max_support_change_attempts = int(p.integer("max_support_change_attempts"));
   return s;

@@ -40,13 +40,19 @@ Intrinsics virtualIntrinsics(double distance, double radius, double spacing) {
   return k;
 }
 
-Feasibility pushability(const Obb& obb, ObbSide support, double min_width) {
+Feasibility pushability(const Obb& obb, ObbSide support, const CandidateSettings& settings) {
   const int axis = axisOf(support);
   const double width = std::min(obb.extents[(axis + 1) % 3], obb.extents[(axis + 2) % 3]);
-  if (width < min_width)
+  const std::string side = toString(support);
+  if (width < settings.min_push_width)
     return {false, 0.0,
-            "the footprint on " + std::string(toString(support)) + " is " + std::to_string(width) +
-                " m wide; pushing needs at least " + std::to_string(min_width) + " m (min_push_width)"};
+            "the footprint on " + side + " is " + std::to_string(width) + " m wide; pushing needs at least " +
+                std::to_string(settings.min_push_width) + " m (min_push_width)"};
+  const double ratio = obb.extents[axis] / width;
+  if (ratio > settings.max_height_ratio)
+    return {false, 0.0,
+            "standing on " + side + " it is " + std::to_string(ratio) + " times as tall as its footprint is narrow; "
+                "pushes would tip it over above max_height_ratio = " + std::to_string(settings.max_height_ratio)};
   return {true, 1.0, ""};
 }
 
@@ -182,7 +188,7 @@ std::vector<CandidateEvaluation> evaluateCandidates(const PlanningScene& scene, 
     f.quality = scene.quality;
     f.grasp = graspThrough(task.approach);
     f.stability = standOn(task.support);
-    f.pushability = pushability(scene.obb, task.support, settings.min_push_width);
+    f.pushability = pushability(scene.obb, task.support, settings);
     f.motion = plugins.motion ? plugins.motion->estimateSupportChange({task, scene.obb})
                               : MotionEstimate{true, 0.0, "no motion cost model: counted as reachable"};
     c.theta = plugins.scorer->score(f);
@@ -198,11 +204,20 @@ int bestCandidate(const std::vector<CandidateEvaluation>& candidates) {
   return best;
 }
 
+bool isComplete(const VoxelCounts& counts, const TerminationSettings& settings) {
+  return counts.ocplane < settings.min_ocplane_voxels ||
+         double(counts.ocplane) <= settings.complete_ocplane_fraction * double(counts.total());
+}
+
 TerminationDecision decideTermination(const std::vector<CandidateEvaluation>& candidates, const VoxelCounts& counts,
                                       int loops_done, const TerminationSettings& settings) {
-  if (counts.ocplane < settings.min_ocplane_voxels)
-    return {true, "the model is complete: " + std::to_string(counts.ocplane) + " ocplane voxels left, fewer than " +
-                      std::to_string(settings.min_ocplane_voxels) + " (min_ocplane_voxels)"};
+  if (isComplete(counts, settings)) {
+    const double share = double(counts.ocplane) / double(std::max<std::int64_t>(1, counts.total()));
+    return {true, "the model is complete: " + std::to_string(counts.ocplane) + " ocplane voxels left (" +
+                      std::to_string(100 * share) + " % of the map), fewer than " +
+                      std::to_string(settings.min_ocplane_voxels) + " (min_ocplane_voxels) or at most " +
+                      std::to_string(100 * settings.complete_ocplane_fraction) + " % (complete_ocplane_fraction)"};
+  }
   if (loops_done >= settings.max_loops)
     return {true, "the loop limit is reached: " + std::to_string(loops_done) + " loops (max_loops)"};
   if (bestCandidate(candidates) < 0)

@@ -15,6 +15,9 @@ struct PushHistory {
   std::optional<PushAction> previous;             ///< the last push, if any
   Pose3 last_motion_W = Pose3::Identity();        ///< estimated object motion caused by it
   double last_rotation_rad = 0.0;                 ///< its rotation about the table normal
+  int loop = 0;  ///< rotation loop, from 0; a new value means the object stands on a new side
+  int step = 0;  ///< pushes tried so far in this loop (0: the loop starts: forget what was carried)
+  std::string last_failure;  ///< why the arm refused or failed the last push; "" when it did not
 };
 
 struct PushPlan {

@@ -37,6 +37,9 @@ struct CandidateSettings {
   double rays_per_voxel = 1.0;
   /// Pushability: the narrower side of the footprint on the new support, m.
   double min_push_width = 0.04;
+  /// Pushability: height over the narrower footprint side on the new support;
+  /// taller stances tip over when pushed round.
+  double max_height_ratio = 1.5;
 };
 
 /// Everything the candidates are evaluated from. The real camera's pose
@@ -83,7 +86,8 @@ struct SimulatedLoop {
 SimulatedLoop simulatedLoop(const PlanningScene& scene, const SupportTask& task, const CandidateSettings& settings);
 
 struct TerminationSettings {
-  std::int64_t min_ocplane_voxels = 30;  ///< stop when fewer unseen-surface voxels remain
+  std::int64_t min_ocplane_voxels = 30;  ///< complete when fewer unseen-surface voxels remain
+  double complete_ocplane_fraction = 0.001;  ///< ... or when they are at most this share of the map
   int max_loops = 6;                     ///< rotation loops, the first included
 };
 
@@ -92,7 +96,10 @@ struct TerminationDecision {
   std::string reason;
 };
 
-/// Stop when every Θ is 0, when the ocplane voxels fall below the threshold,
+/// True when the unseen surface left is below either threshold.
+bool isComplete(const VoxelCounts& counts, const TerminationSettings& settings);
+
+/// Stop when the ocplane voxels fall below the thresholds (complete), when every Θ is 0,
 /// or when `loops_done` reached the limit; the reason says which.
 TerminationDecision decideTermination(const std::vector<CandidateEvaluation>& candidates, const VoxelCounts& counts,
                                       int loops_done, const TerminationSettings& settings = {});

@@ -50,6 +50,36 @@ TEST(ModelFusion, StatisticalOutlierRemovalDropsStrayPoints) {
   EXPECT_GE(kept.size(), 1600u * 98 / 100);
 }
 
+// Depth noise of 1 mm on a plane and on a sphere (r = 5 cm), 1.5 mm apart:
+// projected onto their local planes the points return to the true surface.
+TEST(ModelSmoothing, PullsNoiseOntoTheSurfaceAndKeepsItsShape) {
+  std::mt19937 rng(3);
+  std::normal_distribution<float> noise(0.0f, 0.001f);
+  PointCloud plane, sphere;
+  for (int i = 0; i < 80; ++i)
+    for (int j = 0; j < 80; ++j) plane.xyz.push_back({0.0015f * i, 0.0015f * j, noise(rng)});
+  for (int i = 0; i < 20000; ++i) {
+    const Eigen::Vector3f d = Eigen::Vector3f(noise(rng), noise(rng), noise(rng)).normalized();
+    sphere.xyz.push_back(d * (0.05f + noise(rng)));
+  }
+  const auto rms = [](const PointCloud& cloud, auto&& distance) {
+    double sum = 0;
+    for (const auto& p : cloud.xyz) sum += std::pow(distance(p), 2);
+    return std::sqrt(sum / double(cloud.size()));
+  };
+  const auto to_plane = [](const Eigen::Vector3f& p) { return double(p.z()); };
+  const auto to_sphere = [](const Eigen::Vector3f& p) { return double(p.norm()) - 0.05; };
+  const PointCloud flat = perception::smoothSurface(plane, 0.006);
+  const PointCloud round = perception::smoothSurface(sphere, 0.006);
+  ASSERT_EQ(flat.size(), plane.size());
+  EXPECT_NEAR(rms(plane, to_plane), 0.001, 0.0001);
+  EXPECT_LT(rms(flat, to_plane), 0.0004);  // measured 0.35 mm: a third of the noise
+  EXPECT_LT(rms(round, to_sphere), 0.0004) << "the sphere keeps its radius";
+  EXPECT_LT(std::abs(flat.normals[3240].z()), 1.0f + 1e-6f);
+  EXPECT_GT(std::abs(flat.normals[3240].z()), 0.98f) << "normals from the fitted planes";
+  EXPECT_EQ(perception::smoothSurface(plane, 0.0).xyz, plane.xyz) << "radius 0 is off";
+}
+
 TEST(QualityFigures, MatchTheLatticeAnalytically) {
   const PointCloud cloud = grid(41, 0.001);
   // 2.5 mm: no lattice point lies on the circle, so float rounding cannot flip a count.

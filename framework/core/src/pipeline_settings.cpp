@@ -15,6 +15,9 @@ const ParamSchema& pipelineSchema() {
     s.integer("non_neighbour_stride", 3, "", "every n-th frame also gets an edge to the frame two ahead").range(1, 100);
     // Model.
     s.real("model_voxel", 0.002, "m", "voxel of the fused model (model.ply)").range(0.0005, 0.05);
+    s.real("model_smoothing_radius", 0.006, "m",
+           "moving-least-squares radius for the final model (pulls the fused noise shell onto the surface; 0: off)")
+        .range(0.0, 0.05);
     s.real("inter_loop_min_fitness", 0.6, "", "ICP fitness below which inter-loop registration goes global")
         .range(0.0, 1.0);
     // Planning.

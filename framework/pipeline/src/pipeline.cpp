@@ -93,7 +93,7 @@ class Pipeline::Impl {
       }
     }
     result.loops = loops_;
-    result.model_M = model_M_;
+    result.model_M = perception::smoothSurface(model_M_, s_.model_smoothing_radius);
     finishModel(result);
     log_.info("done in " + fixed(seconds(start_), 1) + " s: " + result.stop_reason);
     return result;

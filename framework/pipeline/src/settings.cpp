@@ -15,6 +15,7 @@ Settings settingsFrom(const Params& p) {
   s.min_step_fitness = p.real("min_step_fitness");
   s.non_neighbour_stride = int(p.integer("non_neighbour_stride"));
   s.model_voxel = p.real("model_voxel");
+  s.model_smoothing_radius = p.real("model_smoothing_radius");
   s.inter_loop_min_fitness = p.real("inter_loop_min_fitness");
   s.obb_method = p.text("obb_method");
   s.map.voxel = p.real("map_voxel");

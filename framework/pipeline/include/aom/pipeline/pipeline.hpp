@@ -41,6 +41,7 @@ struct Settings {
   double min_step_fitness = 0.3;
   int non_neighbour_stride = 3;
   double model_voxel = 0.002;
+  double model_smoothing_radius = 0.006;
   double inter_loop_min_fitness = 0.6;
   std::string obb_method = "upright";
   planning::VoxelMapSettings map;

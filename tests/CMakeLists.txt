@@ -80,7 +80,8 @@ if(TARGET aom_sim_core)
     sim/wam_kinematics_test.cpp
     sim/kinect_model_test.cpp
     sim/sim_host.cpp
-    sim/world_test.cpp)
+    sim/world_test.cpp
+    sim/resume_state_test.cpp)
   target_link_libraries(aom_sim_tests PRIVATE aom_sim_core)
 endif()
 

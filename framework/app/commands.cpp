@@ -2,6 +2,7 @@
 #include "modelling_run.hpp"
 
 #include <algorithm>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -93,15 +94,42 @@ int validateCommand(const ConfigOptions& options) {
   return kExitOk;
 }
 
-int runCommand(const ConfigOptions& options, const std::optional<std::string>& out, const std::string& command_line,
-               bool dry_run) {
+namespace {
+
+/// The config of a run to resume is its folder's config.yaml, as resolved
+/// then; anything that would change it is refused.
+bool prepareResume(RunRequest& request) {
+  const std::filesystem::path folder = *request.resume;
+  const std::string problem =
+      !request.options.config.empty() || !request.options.overrides.empty() || request.options.seed || request.out
+          ? "--resume continues RUN_DIR with its own config.yaml and seed; drop CONFIG, --set, --seed and --out"
+      : !std::filesystem::is_regular_file(folder / "config.yaml")
+          ? "'" + folder.string() + "' is not a run folder (it has no config.yaml); give the folder `aom run` printed"
+          : "";
+  if (!problem.empty()) {
+    std::cerr << "aom run: " << problem << "\n";
+    return false;
+  }
+  request.options.config = (folder / "config.yaml").string();
+  return true;
+}
+
+}  // namespace
+
+int runCommand(const RunRequest& original) {
+  RunRequest request = original;
+  if (request.resume && !prepareResume(request)) return kExitInvalid;
   core::PluginRegistry registry;
   core::ResolvedConfig config;
-  if (!resolveOrReport(options, registry, config)) return kExitInvalid;
+  if (!resolveOrReport(request.options, registry, config)) return kExitInvalid;
   core::RunLog log;
-  const auto directory = core::createRunDirectory(config, out);
+  const std::filesystem::path directory =
+      request.resume ? std::filesystem::path(*request.resume) : core::createRunDirectory(config, request.out);
   log.attachFile((directory / "aom.log").string());
-  core::writeRunRecord(directory, config, command_line);
+  if (request.resume)
+    log.info("resuming run folder " + directory.string() + " (" + request.command_line + ")");
+  else
+    core::writeRunRecord(directory, config, request.command_line);
   log.info("run folder " + directory.string() + " (config " + config.source + ", seed " + std::to_string(config.seed) + ")");
 
   try {
@@ -112,11 +140,14 @@ int runCommand(const ConfigOptions& options, const std::optional<std::string>& o
     std::ostringstream table;
     printTable(rows, table);
     log.info("constructed and configured " + std::to_string(config.instances.size()) + " instances:\n" + table.str());
-    if (dry_run) {
+    if (request.dry_run) {
       log.info("dry run: every instance constructed and configured; no modelling. Run folder: " + directory.string());
       return kExitOk;
     }
-    const int code = runModelling(config, instances, log, directory.string());
+    ModellingOptions modelling;
+    modelling.resume = request.resume.has_value();
+    modelling.halt_after_steps = request.halt_after_steps;
+    const int code = runModelling(config, instances, log, directory.string(), modelling);
     log.info("run folder: " + directory.string());
     return code;
   } catch (const core::InstanceError& e) {
@@ -124,8 +155,6 @@ int runCommand(const ConfigOptions& options, const std::optional<std::string>& o
     log.error(problem.format());
     return kExitFailure;
   }
-  log.info("run folder: " + directory.string());
-  return kExitOk;
 }
 
 void printSchema(const ParamSchema& schema) {

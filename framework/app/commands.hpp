@@ -19,9 +19,15 @@ struct ConfigOptions {
   std::vector<std::string> plugin_paths; ///< --plugin-path
 };
 
-/// `dry_run`: stop after constructing and configuring every instance.
-int runCommand(const ConfigOptions& options, const std::optional<std::string>& out, const std::string& command_line,
-               bool dry_run = false);
+struct RunRequest {
+  ConfigOptions options;
+  std::optional<std::string> out;     ///< --out
+  std::string command_line;
+  bool dry_run = false;               ///< stop after constructing and configuring every instance
+  std::optional<std::string> resume;  ///< --resume RUN_DIR: continue that run from its checkpoint
+  int halt_after_steps = 0;           ///< test hook: exit as if killed after this checkpoint
+};
+int runCommand(const RunRequest& request);
 int validateCommand(const ConfigOptions& options);
 /// Settles the world and writes what the camera sees, then again after each of `pushes` pushes.
 int simPreviewCommand(const ConfigOptions& options, const std::string& out, int pushes);

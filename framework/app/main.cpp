@@ -38,6 +38,13 @@ int main(int argc, char** argv) {
   bool dry_run = false;
   run->add_flag("--dry-run", dry_run,
                 "construct and configure every instance and write the run folder, then stop before modelling");
+  std::string resume;
+  run->add_option("--resume", resume, "continue the run in RUN_DIR from its last checkpoint (after a kill or crash)")
+      ->type_name("RUN_DIR");
+  int halt_after_steps = 0;
+  run->add_option("--halt-after-steps", halt_after_steps, "test hook: exit with code 75 after the N-th checkpoint")
+      ->group("")  // hidden from --help
+      ->check(CLI::NonNegativeNumber);
 
   aom::app::ConfigOptions validate_options;
   auto* validate = app.add_subcommand("validate", "check a config without constructing anything");
@@ -78,8 +85,14 @@ int main(int argc, char** argv) {
   try {
     if (*run) {
       if (*seed_option) run_options.seed = seed;
-      return aom::app::runCommand(run_options, out.empty() ? std::nullopt : std::optional<std::string>(out), command_line,
-                                  dry_run);
+      aom::app::RunRequest request;
+      request.options = run_options;
+      if (!out.empty()) request.out = out;
+      request.command_line = command_line;
+      request.dry_run = dry_run;
+      if (!resume.empty()) request.resume = resume;
+      request.halt_after_steps = halt_after_steps;
+      return aom::app::runCommand(request);
     }
     if (*validate) return aom::app::validateCommand(validate_options);
     if (*eval) return aom::app::evalCommand(eval_folder);

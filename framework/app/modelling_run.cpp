@@ -38,11 +38,55 @@ class RunRecorder final : public pipeline::Observer {
     if (truth_ != nullptr) appendPoses((fs::path(folder_) / "truth_poses.csv").string(), pending_truth_);
     pending_truth_.clear();
   }
+  static std::vector<std::string> files() { return {"poses.csv", "truth_poses.csv"}; }
+  void save(StateWriter& out) const {
+    out.put(std::uint64_t(pending_truth_.size()));
+    for (const auto& p : pending_truth_) out.put(p.loop), out.put(p.frame), out.put(Eigen::Matrix4d(p.pose.matrix()));
+  }
+  void restore(StateReader& in) {
+    pending_truth_.resize(std::size_t(in.read<std::uint64_t>()));
+    for (auto& p : pending_truth_) {
+      in.get(p.loop), in.get(p.frame);
+      p.pose.matrix() = in.read<Eigen::Matrix4d>();
+    }
+  }
 
  private:
   const GroundTruth* truth_;
   std::string folder_;
   std::vector<FramePose> pending_truth_;
+};
+
+/// The host's part of a checkpoint: every instance's state with the timings,
+/// the recorder's pending truth, and the wall time spent before.
+class HostCheckpoint final : public pipeline::HostState {
+ public:
+  using Clock = std::chrono::steady_clock;
+  HostCheckpoint(core::InstanceSet& instances, RunRecorder& recorder, Clock::time_point start)
+      : instances_(instances), recorder_(recorder), start_(start) {}
+  std::string save() const override {
+    StateWriter out;
+    out.put(instances_.saveStates());
+    recorder_.save(out);
+    out.put(wallSeconds());
+    return out.take();
+  }
+  void restore(const std::string& bytes) override {
+    StateReader in(bytes, "the host state of the checkpoint");
+    instances_.restoreStates(in.read<std::string>());
+    recorder_.restore(in);
+    in.get(wall_before_);
+    in.expectEnd();
+  }
+  std::vector<std::string> appendedFiles() const override { return RunRecorder::files(); }
+  /// Wall time of the run, over every process that worked on it.
+  double wallSeconds() const { return wall_before_ + std::chrono::duration<double>(Clock::now() - start_).count(); }
+
+ private:
+  core::InstanceSet& instances_;
+  RunRecorder& recorder_;
+  Clock::time_point start_;
+  double wall_before_ = 0.0;
 };
 
 /// Physics and rendering: the simulated devices' own time, not the method's.
@@ -83,7 +127,7 @@ nlohmann::json runMetrics(const pipeline::Result& result, const core::TimingTota
 }  // namespace
 
 int runModelling(const core::ResolvedConfig& config, core::InstanceSet& instances, core::RunLog& log,
-                 const std::string& run_directory) {
+                 const std::string& run_directory, const ModellingOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   pipeline::Plugins plugins;
   try {
@@ -95,9 +139,22 @@ int runModelling(const core::ResolvedConfig& config, core::InstanceSet& instance
   const World* world = instances.get<World>("world");
   const GroundTruth* truth = world != nullptr ? GroundTruthAccess::of(*world) : nullptr;
   RunRecorder recorder(truth, run_directory);
-  pipeline::Pipeline modelling(plugins, pipeline::settingsFrom(config.pipeline), log, run_directory, &recorder);
-  const pipeline::Result result = modelling.run();
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  HostCheckpoint host(instances, recorder, start);
+  pipeline::CheckpointOptions checkpoints;
+  checkpoints.enabled = true;
+  checkpoints.resume = options.resume;
+  checkpoints.host = &host;
+  checkpoints.halt_after_steps = options.halt_after_steps;
+  pipeline::Pipeline modelling(plugins, pipeline::settingsFrom(config.pipeline), log, run_directory, &recorder,
+                               checkpoints);
+  pipeline::Result result;
+  try {
+    result = modelling.run();
+  } catch (const Error& error) {  // resume without a usable checkpoint
+    log.error(error.what());
+    return 1;
+  }
+  const double wall_s = host.wallSeconds();
   const double compute_s = wall_s - deviceSeconds(instances.timings(), config);
   nlohmann::json metrics = runMetrics(result, instances.timings(), wall_s, compute_s);
   if (truth != nullptr) metrics.update(evaluateAgainstTruth(run_directory, truth->objectMesh()));
@@ -118,6 +175,7 @@ int runModelling(const core::ResolvedConfig& config, core::InstanceSet& instance
                std::to_string(metrics["fscore_3mm"].get<double>()) + " at 3 mm, accuracy " +
                std::to_string(metrics["accuracy_mm"].get<double>()) + " mm";
   log.info(summary + "; report: " + (fs::path(run_directory) / "report.html").string());
+  modelling.discardCheckpoint();
   return 0;
 }
 

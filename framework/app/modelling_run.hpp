@@ -11,9 +11,15 @@ struct ResolvedConfig;
 
 namespace aom::app {
 
+struct ModellingOptions {
+  bool resume = false;       ///< continue from the run folder's checkpoint
+  int halt_after_steps = 0;  ///< test hook (pipeline::CheckpointOptions)
+};
+
 /// Returns an exit code: 0 when the run ended (complete or not, the reason is
-/// logged and in metrics.json), 1 when it could not run at all.
+/// logged and in metrics.json), 1 when it could not run at all. A checkpoint
+/// is kept in RUN/checkpoint while the run is going and removed at the end.
 int runModelling(const core::ResolvedConfig& config, core::InstanceSet& instances, core::RunLog& log,
-                 const std::string& run_directory);
+                 const std::string& run_directory, const ModellingOptions& options = {});
 
 }  // namespace aom::app

@@ -161,6 +161,33 @@ class LeftmostEdge final : public PushPlanner {
     if (!arm_id_.empty()) arm_ = &context.instance<Arm>(arm_id_);
   }
 
+  // What the planner carries between calls (see the members), for resume.
+  void onSaveState(StateWriter& out) const override {
+    out.put(carried_.has_value());
+    if (carried_) out.put(carried_->contact_W), out.put(carried_->direction_W), out.put(carried_->distance);
+    out.put(last_corrective_);
+    for (const auto* centre : {&anchor_, &last_centre_}) {
+      out.put(centre->has_value());
+      if (*centre) out.put(**centre);
+    }
+    out.put(anchor_loop_);
+    out.put(last_shift_);
+  }
+  void onRestoreState(StateReader& in) override {
+    carried_.reset();
+    if (in.read<bool>()) {
+      PushAction& action = carried_.emplace();
+      in.get(action.contact_W), in.get(action.direction_W), in.get(action.distance);
+    }
+    in.get(last_corrective_);
+    for (auto* centre : {&anchor_, &last_centre_}) {
+      centre->reset();
+      if (in.read<bool>()) in.get(centre->emplace());
+    }
+    in.get(anchor_loop_);
+    in.get(last_shift_);
+  }
+
   PushPlan doPlan(const RgbdFrame& frame, const PointCloud& object_W, const PushHistory& history) override {
     // The planner carries the push it planned; history.previous stands in when this
     // instance planned nothing yet (a resumed loop). Taken out first so that a call

@@ -2,6 +2,7 @@
 // gripper through physics; reachability and path cost from a Barrett WAM model.
 #include <random>
 #include <sstream>
+#include <sstream>
 
 #include <aom/arm.hpp>
 #include <aom/world.hpp>
@@ -92,6 +93,13 @@ class SimArm final : public Arm, private MotionCostModel {
   }
 
   const MotionCostModel* doMotionCost() const override { return this; }
+  // The push-noise generator is the arm's own state; the gripper is in the physics.
+  void onSaveState(StateWriter& out) const override {
+    std::ostringstream text;
+    text << rng_;
+    out.put(text.str());
+  }
+  void onRestoreState(StateReader& in) override { std::istringstream(in.read<std::string>()) >> rng_; }
 
   ActionResult doPush(const PushAction& requested) override {
     PushAction action = requested;

@@ -103,6 +103,10 @@ class SimKinectV1 final : public Camera {
   }
 
   Intrinsics doIntrinsics() const override { return K_; }
+  // The scene's poses are read from the physics at every capture; the noise
+  // stream is the camera's only own state.
+  void onSaveState(StateWriter& out) const override { out.put(normal_.position()); }
+  void onRestoreState(StateReader& in) override { normal_.seek(in.read<std::uint64_t>()); }
 
   RgbdFrame doCapture() override {
     updatePoses();

@@ -70,6 +70,9 @@ class FastNormal {
   float operator()() { return table_[next() >> (64 - kBits)]; }
   /// Uniform in [0, 1).
   double uniform() { return double(next() >> 11) * 0x1.0p-53; }
+  /// Where the stream stands (the table is a function of the seed): for resume.
+  std::uint64_t position() const { return state_; }
+  void seek(std::uint64_t position) { state_ = position; }
 
  private:
   static constexpr int kBits = 16;  // 256 KB: stays in cache (a 4 MB table cost 40 ms a frame in misses)

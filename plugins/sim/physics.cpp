@@ -1,5 +1,6 @@
 #include "physics.hpp"
 
+#include <cstddef>
 #include <cstdio>
 #include <cstring>
 #include <iomanip>
@@ -248,6 +249,31 @@ void Physics::advance(double seconds) {
 }
 
 double Physics::time() const { return impl_->data->time; }
+
+// mjData is an info header (sizes, time, solver statistics) followed by one
+// buffer that every array points into; the stack is scratch space. Header and
+// buffer are what mj_copyData copies, derived quantities included, so the
+// next step starts from exactly the state an uninterrupted run had.
+void Physics::saveState(StateWriter& out) const {
+  const mjData* d = impl_->data;
+  out.put(std::uint64_t(offsetof(mjData, buffer)));
+  out.put(std::uint64_t(d->nbuffer));
+  out.putBytes(d, offsetof(mjData, buffer));
+  out.putBytes(d->buffer, std::size_t(d->nbuffer));
+}
+
+void Physics::restoreState(StateReader& in) {
+  mjData* d = impl_->data;
+  const auto header = in.read<std::uint64_t>();
+  const auto buffer = in.read<std::uint64_t>();
+  if (header != offsetof(mjData, buffer) || buffer != std::uint64_t(d->nbuffer))
+    throw Error("the saved physics state is for another world model (" + std::to_string(buffer) + " bytes, this one has " +
+                std::to_string(d->nbuffer) + "); resume with the run's own config.yaml");
+  const int nstack = d->nstack, nbuffer = d->nbuffer;
+  in.getBytes(d, header);
+  d->nstack = nstack, d->nbuffer = nbuffer, d->pstack = 0;
+  in.getBytes(d->buffer, std::size_t(nbuffer));
+}
 Pose3 Physics::objectPose() const { return impl_->bodyPose(impl_->object_body); }
 
 double Physics::objectSpeed() const {

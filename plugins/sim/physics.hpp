@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include <aom/state.hpp>
+
 #include "object_model.hpp"
 
 namespace aom::sim {
@@ -72,6 +74,12 @@ class Physics {
   /// Puts the gripper straight back to its park pose (no physics in between:
   /// for resets after a failed action only).
   void parkGripper();
+
+  /// The whole simulation state (MuJoCo's data block and time), for resume:
+  /// restored into a Physics built from the same config and object, stepping
+  /// on gives bit-identical results.
+  void saveState(StateWriter& out) const;
+  void restoreState(StateReader& in);
 
   const PhysicsConfig& config() const { return config_; }
   std::string modelXml() const;  ///< the generated MJCF, for debugging

@@ -106,6 +106,8 @@ class MujocoWorld final : public World, public SimWorld {
   void doAdvance(double seconds) override { physics_->advance(seconds); }
   double doTime() const override { return physics_->time(); }
   const GroundTruth* doGroundTruth() const override { return truth_.get(); }
+  void onSaveState(StateWriter& out) const override { physics_->saveState(out); }
+  void onRestoreState(StateReader& in) override { physics_->restoreState(in); }
 
  private:
   void checkFitsOnTable(const PhysicsConfig& config) const {

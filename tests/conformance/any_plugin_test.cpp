@@ -25,6 +25,15 @@ TEST_P(AnyPlugin, IsConstructedAndConfiguredAsItsDeclaredKind) {
   EXPECT_TRUE(host.plugin().configured());
 }
 
+// Resume: what one instance saves, a freshly configured one reads back whole
+// (no bytes left over or missing) and saves again unchanged.
+TEST_P(AnyPlugin, ItsSavedStateRestoresIntoAFreshInstance) {
+  Host original(GetParam()), fresh(GetParam());
+  const std::string state = original.plugin().saveState();
+  fresh.plugin().restoreState(state);
+  EXPECT_EQ(fresh.plugin().saveState(), state);
+}
+
 INSTANTIATE_TEST_SUITE_P(Found, AnyPlugin, ::testing::ValuesIn(pluginsOfKind("")),
                          nameOf);
 

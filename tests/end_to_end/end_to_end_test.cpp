@@ -3,6 +3,7 @@
 // figures come from metrics.json, computed against the simulation's truth
 // after the run (the pipeline never sees it). The full-size run is `make run`.
 #include <fstream>
+#include <iterator>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -31,6 +32,58 @@ TEST(EndToEnd, TheMilkBoxIsModelledCompletely) {
   for (const char* file : {"model.ply", "mesh.ply", "loops.csv", "tasks.csv", "report.html", "obb.json",
                            "registration_quality.csv", "model_view_-z.png"})
     EXPECT_TRUE(fs::exists(out / file)) << file;
+}
+
+std::string contents(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+nlohmann::json metricsWithoutTimes(const fs::path& run) {
+  nlohmann::json metrics;
+  std::ifstream(run / "metrics.json") >> metrics;
+  for (const char* key : {"wall_s", "compute_s", "stage_seconds"}) metrics.erase(key);
+  return metrics;
+}
+
+// Two short loops (a third of a turn each), killed twice: in the first loop
+// and again later, each time right after a checkpoint, as a kill would leave it.
+TEST(EndToEnd, AKilledRunResumesToTheResultOfAnUninterruptedOne) {
+  TempFolder folder("resume");
+  const std::string settings =
+      "run configs/default.yaml --set features.plugin=orb --set pipeline.map_voxel=0.006 --set pipeline.loop_degrees=120 "
+      "--set pipeline.max_loops=2 --set mesher.plugin=cgal_advancing_front ";
+  const fs::path whole = folder.path() / "whole", killed = folder.path() / "killed";
+  const CommandResult reference = runAom(settings + "--out " + whole.string());
+  ASSERT_EQ(reference.exit_code, 0) << reference.err;
+  ASSERT_FALSE(fs::exists(whole / "checkpoint")) << "a finished run keeps no checkpoint";
+
+  const CommandResult first = runAom(settings + "--halt-after-steps 4 --out " + killed.string());
+  ASSERT_EQ(first.exit_code, 75) << first.err;
+  ASSERT_TRUE(fs::exists(killed / "checkpoint" / "state.bin"));
+  ASSERT_FALSE(fs::exists(killed / "metrics.json"));
+  const CommandResult second = runAom("run --resume " + killed.string() + " --halt-after-steps 9");
+  ASSERT_EQ(second.exit_code, 75) << second.err;
+  const CommandResult last = runAom("run --resume " + killed.string());
+  ASSERT_EQ(last.exit_code, 0) << last.err;
+
+  for (const char* file : {"model.ply", "mesh.ply", "loops.csv", "tasks.csv", "registration_quality.csv", "poses.csv",
+                           "truth_poses.csv", "obb.json", "voxel_map_loop1.bin"})
+    EXPECT_TRUE(contents(whole / file) == contents(killed / file)) << file << " differs after resuming";
+  EXPECT_EQ(metricsWithoutTimes(whole), metricsWithoutTimes(killed));
+  EXPECT_FALSE(fs::exists(killed / "checkpoint"));
+  const std::string log = contents(killed / "aom.log");
+  EXPECT_NE(log.find("resumed from"), std::string::npos);
+}
+
+TEST(EndToEnd, ResumeRefusesAFolderWithoutCheckpointByName) {
+  TempFolder folder("resume_refused");
+  const CommandResult none = runAom("run --resume " + (folder.path() / "absent").string());
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_NE(none.err.find("not a run folder"), std::string::npos) << none.err;
+  const CommandResult mixed = runAom("run configs/default.yaml --resume " + folder.path().string());
+  EXPECT_EQ(mixed.exit_code, 2);
+  EXPECT_NE(mixed.err.find("drop CONFIG"), std::string::npos) << mixed.err;
 }
 
 }  // namespace

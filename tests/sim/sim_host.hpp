@@ -24,6 +24,7 @@ class SimHost {
   Arm& arm() const;
   /// Ground truth, allowed in the world's own tests only.
   const GroundTruth& truth() const { return *GroundTruthAccess::of(world()); }
+  core::InstanceSet& instances() const { return *instances_; }
 
  private:
   std::string run_directory_;

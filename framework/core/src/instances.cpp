@@ -102,4 +102,45 @@ std::vector<std::string> InstanceSet::ids() const {
   return out;
 }
 
+std::string InstanceSet::saveStates() const {
+  StateWriter out;
+  out.put(std::uint64_t(slots_.size()));
+  for (const auto& slot : slots_) {
+    out.put(slot.id);
+    out.put(slot.plugin->saveState());
+  }
+  out.put(std::uint64_t(timings_.entries.size()));
+  for (const auto& [key, entry] : timings_.entries) {
+    out.put(key.first), out.put(key.second);
+    out.put(entry.calls), out.put(entry.seconds);
+  }
+  return out.take();
+}
+
+void InstanceSet::restoreStates(const std::string& bytes) {
+  StateReader in(bytes, "the instances");
+  const auto count = in.read<std::uint64_t>();
+  for (std::uint64_t i = 0; i < count; ++i) {
+    const auto id = in.read<std::string>();
+    const auto state = in.read<std::string>();
+    Plugin* plugin = find(id);
+    if (plugin == nullptr)
+      throw Error("the checkpoint has a state for instance '" + id + "', which the config does not define; resume with "
+                  "the run folder's own config.yaml");
+    plugin->restoreState(state);
+  }
+  if (count != slots_.size())
+    throw Error("the checkpoint holds " + std::to_string(count) + " instance states, the config defines " +
+                std::to_string(slots_.size()) + "; resume with the run folder's own config.yaml");
+  timings_.entries.clear();
+  const auto timings = in.read<std::uint64_t>();
+  for (std::uint64_t i = 0; i < timings; ++i) {
+    std::pair<std::string, std::string> key;
+    in.get(key.first), in.get(key.second);
+    TimingTotals::Entry& entry = timings_.entries[key];
+    in.get(entry.calls), in.get(entry.seconds);
+  }
+  in.expectEnd();
+}
+
 }  // namespace aom::core

@@ -12,6 +12,11 @@
 namespace aom::pipeline {
 namespace {
 
+bool hasContent(const std::string& path) {
+  std::error_code error;
+  return std::filesystem::file_size(path, error) > 0 && !error;
+}
+
 std::ofstream openFor(const std::string& path, bool append) {
   std::ofstream out(path, append ? std::ios::app : std::ios::trunc);
   if (!out) throw Error("cannot write '" + path + "'; check that the run folder exists and is writable");
@@ -33,6 +38,8 @@ std::vector<double> counted(const std::vector<int>& counts) { return {counts.beg
 
 Outputs::Outputs(std::string run_directory) : directory_(std::move(run_directory)) {}
 
+std::vector<std::string> Outputs::appendedFiles() { return {"loops.csv", "tasks.csv", "registration_quality.csv"}; }
+
 std::string Outputs::path(const std::string& name) const { return (std::filesystem::path(directory_) / name).string(); }
 
 void Outputs::writeModel(const PointCloud& model_M) const { evaluation::writePly(path("model.ply"), model_M); }
@@ -49,12 +56,12 @@ void Outputs::writeObb(const Obb& obb) const {
   out << "]\n}\n";
 }
 
-void Outputs::writeLoopRow(const LoopRecord& r) {
-  std::ofstream out = openFor(path("loops.csv"), loops_header_);
-  if (!loops_header_)
+void Outputs::writeLoopRow(const LoopRecord& r) const {
+  const bool header = !hasContent(path("loops.csv"));
+  std::ofstream out = openFor(path("loops.csv"), true);
+  if (header)
     out << "loop,frames,pushes,turned_deg,obb_x_mm,obb_y_mm,obb_z_mm,map_x,map_y,map_z,empty,occupied,occluded,ocplane,"
            "unlabeled,closure_before_deg,closure_after_deg,inter_loop_fitness,chosen_task,theta\n";
-  loops_header_ = true;
   out << r.loop + 1 << ',' << r.frames.size() << ',' << r.pushes << ',' << std::abs(r.turned_deg) << ','
       << r.obb.extents.x() * 1e3 << ',' << r.obb.extents.y() * 1e3 << ',' << r.obb.extents.z() * 1e3 << ','
       << r.map_dims.x() << ',' << r.map_dims.y() << ',' << r.map_dims.z() << ',' << r.counts.empty << ','
@@ -63,15 +70,15 @@ void Outputs::writeLoopRow(const LoopRecord& r) {
       << (r.chosen_task.empty() ? "-" : r.chosen_task) << ',' << r.chosen_theta << '\n';
 }
 
-void Outputs::writeTasks(int loop, const std::vector<planning::CandidateEvaluation>& candidates) {
-  std::ofstream out = openFor(path("tasks.csv"), tasks_header_);
-  if (!tasks_header_) planning::writeTasksCsvHeader(out);
-  tasks_header_ = true;
+void Outputs::writeTasks(int loop, const std::vector<planning::CandidateEvaluation>& candidates) const {
+  const bool header = !hasContent(path("tasks.csv"));
+  std::ofstream out = openFor(path("tasks.csv"), true);
+  if (header) planning::writeTasksCsvHeader(out);
   planning::writeTasksCsvRows(out, loop + 1, candidates);
 }
 
 void Outputs::writeRegistrationQuality(int loop, const std::vector<PointCloud>& before,
-                                       const std::vector<PointCloud>& after) {
+                                       const std::vector<PointCloud>& after) const {
   const auto before_q = perception::computeQuality(merged(before, 8), 100, 0.003);
   const auto after_q = perception::computeQuality(merged(after, 8), 100, 0.003);
   const auto distance = [](const perception::QualityFigures& q) {
@@ -81,9 +88,9 @@ void Outputs::writeRegistrationQuality(int loop, const std::vector<PointCloud>& 
     return perception::histogram(counted(q.neighbours_within), 0.0, 60.0, 30);
   };
   const std::string tag = "loop" + std::to_string(loop + 1);
-  std::ofstream out = openFor(path("registration_quality.csv"), quality_header_);
-  if (!quality_header_) out << "loop,figure,bin_start,bin_end,before,after\n";
-  quality_header_ = true;
+  const bool header = !hasContent(path("registration_quality.csv"));
+  std::ofstream out = openFor(path("registration_quality.csv"), true);
+  if (header) out << "loop,figure,bin_start,bin_end,before,after\n";
   const auto rows = [&](const char* figure, const perception::Histogram& b, const perception::Histogram& a) {
     for (std::size_t i = 0; i < b.counts.size(); ++i)
       out << loop + 1 << ',' << figure << ',' << b.lo + double(i) * b.binWidth() << ','

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <numeric>
 #include <sstream>
@@ -15,6 +16,7 @@
 #include "aom/perception/inter_loop.hpp"
 #include "aom/perception/model.hpp"
 #include "aom/pipeline/outputs.hpp"
+#include "state_codec.hpp"
 #include "aom/planning/obb.hpp"
 
 namespace aom::pipeline {
@@ -60,38 +62,32 @@ std::vector<Eigen::Vector3f> surroundings(const RgbdFrame& frame, const Eigen::V
 
 }  // namespace
 
+/// The loop being recorded: what a checkpoint in the middle of a loop holds.
+struct LoopInProgress {
+  LoopRecord record;
+  Capture kept;    ///< the last kept frame: what the next one registers to
+  Capture latest;  ///< what the camera saw last: what the planner plans on
+  PushHistory history;
+  int failed = 0;  ///< failed pushes in a row
+};
+
 class Pipeline::Impl {
  public:
-  Impl(const Plugins& plugins, const Settings& settings, core::RunLog& log, std::string run_directory, Observer* observer)
-      : p_(plugins), s_(settings), log_(log), outputs_(std::move(run_directory)), observer_(observer) {}
+  Impl(const Plugins& plugins, const Settings& settings, core::RunLog& log, std::string run_directory, Observer* observer,
+       const CheckpointOptions& checkpoints)
+      : p_(plugins),
+        s_(settings),
+        log_(log),
+        outputs_(run_directory),
+        observer_(observer),
+        checkpoints_(checkpoints),
+        store_(std::move(run_directory)) {}
 
   Result run() {
     start_ = Clock::now();
-    Result result;
-    Pose3 prior_T_M_L = Pose3::Identity();
-    for (int loop = 0;; ++loop) {
-      try {
-        LoopRecord record = rotationLoop(loop);
-        closeLoop(record);
-        mergeLoop(record, prior_T_M_L);
-        const Pose3 T_M_last = record.T_M_L * record.frames.back().T_L;
-        result.T_W_M = T_M_last.inverse();
-        outputs_.writeModel(model_M_);
-        const bool stop = plan(record, result);
-        loops_.push_back(std::move(record));
-        LoopRecord& done = loops_.back();
-        ActionResult change;
-        if (!stop) change = changeSupport(done, result);
-        outputs_.writeLoopRow(done);
-        if (observer_) observer_->onLoopDone(done);
-        if (stop || !change.success) break;
-        prior_T_M_L = T_M_last * change.intended_motion_W.inverse();
-      } catch (const Error& error) {
-        result.stop_reason = "stopped in loop " + std::to_string(loop + 1) + ": " + error.what();
-        log_.error(result.stop_reason + " (the partial model is kept)");
-        break;
-      }
-    }
+    if (checkpoints_.resume) restoreCheckpoint();
+    if (!stopped_) runLoops();
+    Result result = result_;
     result.loops = loops_;
     result.model_M = perception::smoothSurface(model_M_, s_.model_smoothing_radius);
     finishModel(result);
@@ -99,7 +95,48 @@ class Pipeline::Impl {
     return result;
   }
 
+  void discardCheckpoint() {
+    if (checkpoints_.enabled) store_.remove();
+  }
+
  private:
+  /// The outer loop, from wherever the run stands (loop_, current_).
+  void runLoops() {
+    for (;;) {
+      try {
+        if (!current_) {
+          current_ = startLoop(loop_);
+          checkpoint();
+        }
+        turn(*current_);
+        LoopRecord record = std::move(current_->record);
+        current_.reset();
+        closeLoop(record);
+        mergeLoop(record, prior_T_M_L_);
+        const Pose3 T_M_last = record.T_M_L * record.frames.back().T_L;
+        result_.T_W_M = T_M_last.inverse();
+        outputs_.writeModel(model_M_);
+        const bool stop = plan(record, result_);
+        loops_.push_back(std::move(record));
+        LoopRecord& done = loops_.back();
+        ActionResult change;
+        if (!stop) change = changeSupport(done, result_);
+        outputs_.writeLoopRow(done);
+        if (observer_) observer_->onLoopDone(done);
+        if (stop || !change.success) break;
+        prior_T_M_L_ = T_M_last * change.intended_motion_W.inverse();
+        ++loop_;
+        checkpoint();
+      } catch (const Error& error) {
+        result_.stop_reason = "stopped in loop " + std::to_string(loop_ + 1) + ": " + error.what();
+        log_.error(result_.stop_reason + " (the partial model is kept)");
+        break;
+      }
+    }
+    stopped_ = true;
+    checkpoint();
+  }
+
   // ------------------------------------------------------------ inner loop
 
   Capture capture(const std::optional<Eigen::Vector3d>& last_centroid) {
@@ -125,32 +162,39 @@ class Pipeline::Impl {
     return f;
   }
 
-  LoopRecord rotationLoop(int loop) {
-    LoopRecord record;
-    record.loop = loop;
-    Capture kept = capture(std::nullopt);  // the last kept frame: what the next one registers to
-    keep(record, frameOf(kept, loop, 0));
-    Capture latest = kept;                 // what the camera saw last: what the planner plans on
-    PushHistory history;
-    int failed = 0;
+  LoopInProgress startLoop(int loop) {
+    LoopInProgress progress;
+    progress.record.loop = loop;
+    progress.kept = capture(std::nullopt);
+    keep(progress.record, frameOf(progress.kept, loop, 0));
+    progress.latest = progress.kept;
+    return progress;
+  }
+
+  /// Pushes and registers until the loop has turned once (or cannot go on);
+  /// a checkpoint after every push.
+  void turn(LoopInProgress& p) {
+    LoopRecord& record = p.record;
+    const int loop = record.loop;
     const auto loop_start = Clock::now();
+    const double turned_at_start = std::abs(record.turned_deg);
     while (std::abs(record.turned_deg) < s_.loop_degrees && record.pushes < s_.max_pushes_per_loop &&
-           failed < s_.max_failed_pushes) {
-      history.loop = loop;
-      history.step = record.pushes;
-      const PushPlan plan = p_.push_planner->plan(latest.rgbd, latest.segmentation.object_W, history);
+           p.failed < s_.max_failed_pushes) {
+      p.history.loop = loop;
+      p.history.step = record.pushes;
+      const PushPlan plan = p_.push_planner->plan(p.latest.rgbd, p.latest.segmentation.object_W, p.history);
       const ActionResult pushed = p_.arm->push(plan.action);
       ++record.pushes;
-      Capture current = capture(latest.segmentation.centroid_W);
+      Capture current = capture(p.latest.segmentation.centroid_W);
       const InitialGuess guess =
-          p_.features->estimate(kept.rgbd, kept.segmentation.mask, current.rgbd, current.segmentation.mask);
+          p_.features->estimate(p.kept.rgbd, p.kept.segmentation.mask, current.rgbd, current.segmentation.mask);
       const RegistrationResult reg =
-          p_.registration->align(current.segmentation.object_W, kept.segmentation.object_W, guess.T_previous_current);
+          p_.registration->align(current.segmentation.object_W, p.kept.segmentation.object_W, guess.T_previous_current);
       const bool registered = reg.converged && reg.fitness >= s_.min_step_fitness;
       if (!pushed.success || !registered) {
-        ++failed;
-        history = {};
-        history.last_failure = pushed.success ? "the frame after it did not register" : pushed.message;
+        ++p.failed;
+        p.history = {};
+        p.history.last_failure = pushed.success ? "the frame after it did not register" : pushed.message;
         const std::string where = "loop " + std::to_string(loop + 1) + ": ";
         if (!pushed.success && !registered && record.frames.size() >= 3) {
           log_.warn(where + "push failed (" + pushed.message + ") and the object no longer registers to the last "
@@ -161,12 +205,13 @@ class Pipeline::Impl {
                                                 fixed(s_.min_step_fitness, 2) + " (min_step_fitness); frame dropped"
                                           : "push failed (" + pushed.message + ")") +
                   "; planning a new push on what the camera sees now");
-        latest = std::move(current);
+        p.latest = std::move(current);
+        checkpoint();
         continue;
       }
-      failed = 0;
+      p.failed = 0;
       const Pose3 motion_W = reg.T_target_source.inverse();
-      history = {plan.action, motion_W, yawDeg(motion_W) * kDeg};
+      p.history = {plan.action, motion_W, yawDeg(motion_W) * kDeg};
       FrameRecord frame = frameOf(current, loop, int(record.frames.size()));
       frame.T_L_odometry = record.frames.back().T_L_odometry * reg.T_target_source;
       frame.fitness = reg.fitness;
@@ -174,24 +219,27 @@ class Pipeline::Impl {
       record.turned_deg += frame.yaw_deg;
       edges_.push_back({frame.index - 1, frame.index, reg.T_target_source, reg.information, reg.correspondences});
       keep(record, std::move(frame));
-      progress(record, reg, guess, loop_start);
-      kept = std::move(current);
-      latest = kept;
+      progress(record, reg, guess, loop_start, turned_at_start);
+      p.kept = std::move(current);
+      p.latest = p.kept;
+      checkpoint();
     }
     if (record.frames.size() < 3) throw Error("the loop kept fewer than 3 frames; the object could not be turned");
-    return record;
   }
 
   void keep(LoopRecord& record, FrameRecord frame) {
     if (record.frames.empty()) edges_.clear();
+    if (checkpoints_.enabled) store_.writeFramePoints(frame);
     record.frames.push_back(std::move(frame));
     if (observer_) observer_->onFrameKept(record.frames.back());
   }
 
-  void progress(const LoopRecord& r, const RegistrationResult& reg, const InitialGuess& guess, Clock::time_point start) {
+  void progress(const LoopRecord& r, const RegistrationResult& reg, const InitialGuess& guess, Clock::time_point start,
+                double turned_at_start) {
     const double turned = std::abs(r.turned_deg);
     const double elapsed = seconds(start);
-    const double expected = turned > 1 ? elapsed * (s_.loop_degrees - turned) / turned : 0.0;
+    const double rate = (turned - turned_at_start) / std::max(elapsed, 1e-6);  // deg/s since this process took over
+    const double expected = rate > 0 ? (s_.loop_degrees - turned) / rate : 0.0;
     log_.info("loop " + std::to_string(r.loop + 1) + " step " + std::to_string(r.frames.size() - 1) + ": turned " +
               fixed(turned, 1) + " of " + fixed(s_.loop_degrees, 0) + " deg, fitness " + fixed(reg.fitness, 2) +
               ", rmse " + fixed(reg.inlier_rmse * 1e3, 2) + " mm, keypoint inliers " + std::to_string(guess.inliers) +
@@ -383,21 +431,103 @@ class Pipeline::Impl {
     outputs_.writeObb(loops_.empty() ? Obb{} : loops_.back().obb);
   }
 
+  // ------------------------------------------------------------ checkpoints
+
+  /// Everything the loops need to go on, after the step just done.
+  void checkpoint() {
+    if (!checkpoints_.enabled) return;
+    StateWriter out;
+    out.put(loop_);
+    codec::put(out, prior_T_M_L_);
+    out.put(stopped_);
+    out.put(result_.complete), out.put(result_.stop_reason), out.put(result_.ocplane_fraction);
+    codec::put(out, result_.T_W_M);
+    codec::putAll(out, loops_);
+    codec::putAll(out, edges_);
+    codec::put(out, model_M_);
+    out.put(current_.has_value());
+    if (current_) {
+      const LoopInProgress& p = *current_;
+      codec::put(out, p.record);
+      codec::put(out, p.kept.rgbd), codec::put(out, p.kept.segmentation);
+      const bool latest_is_kept = p.latest.rgbd.index == p.kept.rgbd.index;
+      out.put(latest_is_kept);
+      if (!latest_is_kept) codec::put(out, p.latest.rgbd), codec::put(out, p.latest.segmentation);
+      codec::put(out, p.history);
+      out.put(p.failed);
+    }
+    std::vector<std::string> appended = Outputs::appendedFiles();
+    if (checkpoints_.host != nullptr)
+      for (auto& name : checkpoints_.host->appendedFiles()) appended.push_back(std::move(name));
+    store_.writeState(out.bytes(), checkpoints_.host != nullptr ? checkpoints_.host->save() : "", appended);
+    if (checkpoints_.halt_after_steps > 0 && ++steps_checkpointed_ == checkpoints_.halt_after_steps) {
+      log_.warn("halting after checkpoint " + std::to_string(steps_checkpointed_) + " (halt_after_steps, a test hook)");
+      std::_Exit(kHaltExitCode);
+    }
+  }
+
+  void restoreCheckpoint() {
+    const CheckpointStore::Saved saved = store_.readState();
+    StateReader in(saved.pipeline_state, "the pipeline in '" + store_.folder() + "'");
+    in.get(loop_);
+    codec::get(in, prior_T_M_L_);
+    in.get(stopped_);
+    in.get(result_.complete), in.get(result_.stop_reason), in.get(result_.ocplane_fraction);
+    codec::get(in, result_.T_W_M);
+    codec::getAll(in, loops_);
+    codec::getAll(in, edges_);
+    codec::get(in, model_M_);
+    current_.reset();
+    if (in.read<bool>()) {
+      LoopInProgress& p = current_.emplace();
+      codec::get(in, p.record);
+      codec::get(in, p.kept.rgbd), codec::get(in, p.kept.segmentation);
+      if (in.read<bool>())
+        p.latest = p.kept;
+      else
+        codec::get(in, p.latest.rgbd), codec::get(in, p.latest.segmentation);
+      codec::get(in, p.history);
+      in.get(p.failed);
+    }
+    in.expectEnd();
+    for (LoopRecord& loop : loops_)
+      for (FrameRecord& frame : loop.frames) store_.readFramePoints(frame);
+    if (current_)
+      for (FrameRecord& frame : current_->record.frames) store_.readFramePoints(frame);
+    if (checkpoints_.host != nullptr) checkpoints_.host->restore(saved.host_state);
+    log_.info("resumed from " + store_.folder() + ": " +
+              (stopped_ ? std::string("the loops had ended; finishing the model")
+                        : "loop " + std::to_string(loop_ + 1) + ", " +
+                              (current_ ? std::to_string(current_->record.frames.size()) + " frames and " +
+                                              std::to_string(current_->record.pushes) + " pushes done"
+                                        : std::string("not started"))));
+  }
+
   Plugins p_;
   Settings s_;
   core::RunLog& log_;
   Outputs outputs_;
   Observer* observer_;
+  CheckpointOptions checkpoints_;
+  CheckpointStore store_;
+  int steps_checkpointed_ = 0;
   Clock::time_point start_;
+  // The run's state: what a checkpoint holds.
+  int loop_ = 0;                          ///< the loop being recorded, or the next one
+  Pose3 prior_T_M_L_ = Pose3::Identity(); ///< expected pose of the next loop's frame in the model
+  std::optional<LoopInProgress> current_;
+  bool stopped_ = false;                  ///< the loops are over; only the final model is left
+  Result result_;                         ///< complete, stop_reason, T_W_M, ocplane_fraction
   std::vector<LoopRecord> loops_;
   std::vector<LoopEdge> edges_;  ///< neighbour edges of the loop being recorded
   PointCloud model_M_;
 };
 
 Pipeline::Pipeline(const Plugins& plugins, const Settings& settings, core::RunLog& log, std::string run_directory,
-                   Observer* observer)
-    : impl_(std::make_unique<Impl>(plugins, settings, log, std::move(run_directory), observer)) {}
+                   Observer* observer, const CheckpointOptions& checkpoints)
+    : impl_(std::make_unique<Impl>(plugins, settings, log, std::move(run_directory), observer, checkpoints)) {}
 Pipeline::~Pipeline() = default;
 Result Pipeline::run() { return impl_->run(); }
+void Pipeline::discardCheckpoint() { impl_->discardCheckpoint(); }
 
 }  // namespace aom::pipeline

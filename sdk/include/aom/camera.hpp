@@ -26,6 +26,9 @@ class Camera : public Plugin {
   virtual Intrinsics doIntrinsics() const = 0;
 
  private:
+  void saveKindState(StateWriter& out) const final { out.put(frames_captured_); }
+  void restoreKindState(StateReader& in) final { in.get(frames_captured_); }
+
   std::uint64_t frames_captured_ = 0;
 };
 

@@ -21,6 +21,7 @@
 #include "context.hpp"
 #include "errors.hpp"
 #include "params.hpp"
+#include "state.hpp"
 #include "version.hpp"
 
 namespace aom {
@@ -71,6 +72,25 @@ class Plugin {
   }
   bool configured() const { return context_ != nullptr; }
 
+  /// Resume support (`aom run --resume`): the bytes that make this
+  /// instance's next results what they would have been without the
+  /// interruption: random generators, points carried between calls, a
+  /// simulated world. The host saves them after every pipeline step and
+  /// restores them into a freshly configured instance. Plugins whose results
+  /// depend only on their inputs and parameters save nothing.
+  std::string saveState() const {
+    StateWriter out;
+    saveKindState(out);
+    onSaveState(out);
+    return out.take();
+  }
+  void restoreState(const std::string& bytes) {
+    StateReader in(bytes, "instance '" + id() + "'");
+    restoreKindState(in);
+    onRestoreState(in);
+    in.expectEnd();
+  }
+
   /// Plugins without parameters inherit this empty schema.
   static ParamSchema parameters() { return {}; }
   /// One line shown by `aom plugins`; a plugin shadows it.
@@ -79,6 +99,9 @@ class Plugin {
  protected:
   /// Read parameters, check rules that span several keys, acquire resources.
   virtual void onConfigure(const Params& params, Context& context) { (void)params, (void)context; }
+  /// The plugin's own state (see saveState); restore reads it back in the same order.
+  virtual void onSaveState(StateWriter& out) const { (void)out; }
+  virtual void onRestoreState(StateReader& in) { (void)in; }
 
   // No call to kind() here: every kind's public methods inline this, and GCC 12
   // (-O3, IPA-CP clones) then references the inline final kind() of a kind
@@ -88,6 +111,10 @@ class Plugin {
     return *context_;
   }
   Logger& log() const { return context().logger(); }
+
+  /// State kept by a kind's interface itself (a camera's frame counter).
+  virtual void saveKindState(StateWriter& out) const { (void)out; }
+  virtual void restoreKindState(StateReader& in) { (void)in; }
   const std::string& id() const { return context().instanceId(); }
 
   /// Runs `body`, records its duration under `operation` and returns its result.

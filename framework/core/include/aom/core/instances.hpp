@@ -60,6 +60,13 @@ class InstanceSet {
   std::vector<std::string> ids() const;
   const TimingTotals& timings() const { return timings_; }
 
+  /// Every instance's Plugin::saveState, with its id, and the timings so far:
+  /// what a checkpoint needs from the instances (`aom run --resume`).
+  std::string saveStates() const;
+  /// Restores into instances configured from the same config; throws Error
+  /// naming an instance that is missing or whose state does not fit.
+  void restoreStates(const std::string& bytes);
+
  private:
   class InstanceContext;
   struct Slot {

@@ -21,20 +21,23 @@ class Outputs {
   explicit Outputs(std::string run_directory);
   const std::string& directory() const { return directory_; }
 
+  /// The files written row by row (a resumed run cuts them back; checkpoint.hpp).
+  static std::vector<std::string> appendedFiles();
+
   void writeModel(const PointCloud& model_M) const;
   void writeMesh(const TriangleMesh& mesh) const;
   void writeObb(const Obb& obb) const;
-  void writeLoopRow(const LoopRecord& loop);
-  void writeTasks(int loop, const std::vector<planning::CandidateEvaluation>& candidates);
+  void writeLoopRow(const LoopRecord& loop) const;
+  void writeTasks(int loop, const std::vector<planning::CandidateEvaluation>& candidates) const;
   /// K = 100 mean distance and neighbours within 3 mm of the merged loop,
   /// before (chained pairwise poses) and after loop optimisation.
-  void writeRegistrationQuality(int loop, const std::vector<PointCloud>& before, const std::vector<PointCloud>& after);
+  void writeRegistrationQuality(int loop, const std::vector<PointCloud>& before,
+                                const std::vector<PointCloud>& after) const;
   void writeMap(int loop, const planning::VoxelMap& map) const;
 
  private:
   std::string path(const std::string& name) const;
   std::string directory_;
-  bool loops_header_ = false, tasks_header_ = false, quality_header_ = false;
 };
 
 }  // namespace aom::pipeline

@@ -23,6 +23,7 @@
 #include <aom/stability_checker.hpp>
 #include <aom/task_scorer.hpp>
 
+#include "aom/pipeline/checkpoint.hpp"
 #include "aom/planning/candidates.hpp"
 #include "aom/planning/voxel_map.hpp"
 
@@ -121,15 +122,31 @@ class Observer {
   virtual void onLoopDone(const LoopRecord&) {}
 };
 
+/// Checkpoints (checkpoint.hpp): off, or written after every step; `resume`
+/// continues from the run folder's checkpoint instead of starting anew.
+struct CheckpointOptions {
+  bool enabled = false;
+  bool resume = false;
+  HostState* host = nullptr;  ///< the host's part of every checkpoint; may be null
+  /// Test hook: end the process (std::_Exit(kHaltExitCode)) right after the
+  /// checkpoint of this step, as a kill would; 0 = never.
+  int halt_after_steps = 0;
+};
+constexpr int kHaltExitCode = 75;
+
 class Pipeline {
  public:
   Pipeline(const Plugins& plugins, const Settings& settings, core::RunLog& log, std::string run_directory,
-           Observer* observer = nullptr);
+           Observer* observer = nullptr, const CheckpointOptions& checkpoints = {});
   ~Pipeline();
   /// Runs to termination. Outputs that depend only on the pipeline (model.ply,
   /// loops.csv, tasks.csv, registration_quality.*, obb.json) are written to
-  /// the run folder as they become available.
+  /// the run folder as they become available. A resumed run gives the result
+  /// an uninterrupted one would have given (the plugins' states restored by
+  /// the host). Throws Error when asked to resume without a usable checkpoint.
   Result run();
+  /// Deletes the checkpoint once the host has written everything else.
+  void discardCheckpoint();
 
  private:
   class Impl;

@@ -1,0 +1,248 @@
+// Checkpoint files and the encoding of the pipeline's records. See checkpoint.hpp.
+#include "aom/pipeline/checkpoint.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+#include <aom/errors.hpp>
+
+#include "state_codec.hpp"
+
+namespace aom::pipeline {
+namespace codec {
+
+void put(StateWriter& out, const Pose3& pose) { out.put(Eigen::Matrix4d(pose.matrix())); }
+void get(StateReader& in, Pose3& pose) {
+  Eigen::Matrix4d m;
+  in.get(m);
+  pose.matrix() = m;
+}
+
+void put(StateWriter& out, const PointCloud& cloud) {
+  out.put(cloud.xyz), out.put(cloud.rgb), out.put(cloud.normals), out.put(cloud.pixel);
+}
+void get(StateReader& in, PointCloud& cloud) {
+  in.get(cloud.xyz), in.get(cloud.rgb), in.get(cloud.normals), in.get(cloud.pixel);
+}
+
+void put(StateWriter& out, const RgbdFrame& frame) {
+  out.put(frame.intrinsics), out.put(frame.rgb), out.put(frame.depth);
+  put(out, frame.T_W_C);
+  out.put(frame.stamp), out.put(frame.index);
+}
+void get(StateReader& in, RgbdFrame& frame) {
+  in.get(frame.intrinsics), in.get(frame.rgb), in.get(frame.depth);
+  get(in, frame.T_W_C);
+  in.get(frame.stamp), in.get(frame.index);
+}
+
+void put(StateWriter& out, const Segmentation& s) {
+  out.put(s.found), out.put(s.reason);
+  put(out, s.object_W);
+  out.put(s.mask.width), out.put(s.mask.height), out.put(s.mask.data);
+  out.put(s.centroid_W);
+}
+void get(StateReader& in, Segmentation& s) {
+  in.get(s.found), in.get(s.reason);
+  get(in, s.object_W);
+  in.get(s.mask.width), in.get(s.mask.height), in.get(s.mask.data);
+  in.get(s.centroid_W);
+}
+
+void put(StateWriter& out, const PushAction& a) { out.put(a.contact_W), out.put(a.direction_W), out.put(a.distance); }
+void get(StateReader& in, PushAction& a) { in.get(a.contact_W), in.get(a.direction_W), in.get(a.distance); }
+
+void put(StateWriter& out, const PushHistory& h) {
+  out.put(h.previous.has_value());
+  if (h.previous) put(out, *h.previous);
+  put(out, h.last_motion_W);
+  out.put(h.last_rotation_rad), out.put(h.loop), out.put(h.step), out.put(h.last_failure);
+}
+void get(StateReader& in, PushHistory& h) {
+  h.previous.reset();
+  if (in.read<bool>()) get(in, h.previous.emplace());
+  get(in, h.last_motion_W);
+  in.get(h.last_rotation_rad), in.get(h.loop), in.get(h.step), in.get(h.last_failure);
+}
+
+void put(StateWriter& out, const LoopEdge& e) {
+  out.put(e.from), out.put(e.to);
+  put(out, e.T_from_to);
+  out.put(e.information), out.put(e.correspondences);
+}
+void get(StateReader& in, LoopEdge& e) {
+  in.get(e.from), in.get(e.to);
+  get(in, e.T_from_to);
+  in.get(e.information), in.get(e.correspondences);
+}
+
+void put(StateWriter& out, const FrameRecord& f) {
+  out.put(f.loop), out.put(f.index), out.put(f.frame_index), out.put(f.camera_W);
+  put(out, f.T_L_odometry);
+  put(out, f.T_L);
+  out.put(f.fitness), out.put(f.yaw_deg);
+}
+void get(StateReader& in, FrameRecord& f) {
+  in.get(f.loop), in.get(f.index), in.get(f.frame_index), in.get(f.camera_W);
+  get(in, f.T_L_odometry);
+  get(in, f.T_L);
+  in.get(f.fitness), in.get(f.yaw_deg);
+}
+void putPoints(StateWriter& out, const FrameRecord& f) {
+  put(out, f.object_W);
+  out.put(f.surroundings_W);
+}
+void getPoints(StateReader& in, FrameRecord& f) {
+  get(in, f.object_W);
+  in.get(f.surroundings_W);
+}
+
+namespace {
+void put(StateWriter& out, const Feasibility& f) { out.put(f.feasible), out.put(f.score), out.put(f.reason); }
+void get(StateReader& in, Feasibility& f) { in.get(f.feasible), in.get(f.score), in.get(f.reason); }
+}  // namespace
+
+void put(StateWriter& out, const planning::CandidateEvaluation& c) {
+  const TaskFactors& f = c.factors;
+  out.put(f.task), out.put(f.overlap_voxels), out.put(f.new_surface_voxels), out.put(f.occupied_voxels_total);
+  out.put(f.ocplane_voxels_total), out.put(f.quality);
+  put(out, f.grasp), put(out, f.stability), put(out, f.pushability);
+  out.put(f.motion.reachable), out.put(f.motion.path_cost), out.put(f.motion.reason);
+  out.put(c.theta), out.put(c.hits), out.put(c.views);
+}
+void get(StateReader& in, planning::CandidateEvaluation& c) {
+  TaskFactors& f = c.factors;
+  in.get(f.task), in.get(f.overlap_voxels), in.get(f.new_surface_voxels), in.get(f.occupied_voxels_total);
+  in.get(f.ocplane_voxels_total), in.get(f.quality);
+  get(in, f.grasp), get(in, f.stability), get(in, f.pushability);
+  in.get(f.motion.reachable), in.get(f.motion.path_cost), in.get(f.motion.reason);
+  in.get(c.theta), in.get(c.hits), in.get(c.views);
+}
+
+void put(StateWriter& out, const LoopSolution& s) {
+  putAll(out, s.poses);
+  out.put(s.iterations), out.put(s.converged), out.put(s.initial_error), out.put(s.final_error);
+}
+void get(StateReader& in, LoopSolution& s) {
+  getAll(in, s.poses);
+  in.get(s.iterations), in.get(s.converged), in.get(s.initial_error), in.get(s.final_error);
+}
+
+void put(StateWriter& out, const LoopRecord& r) {
+  out.put(r.loop);
+  putAll(out, r.frames);
+  put(out, r.solution);
+  out.put(r.closure_before_deg), out.put(r.closure_before_mm), out.put(r.closure_after_deg), out.put(r.closure_after_mm);
+  out.put(r.turned_deg), out.put(r.pushes);
+  put(out, r.T_M_L);
+  out.put(r.inter_loop_global), out.put(r.inter_loop_fitness);
+  put(out, r.obb.T_W_B);
+  out.put(r.obb.extents), out.put(r.map_dims), out.put(r.counts);
+  putAll(out, r.candidates);
+  out.put(r.chosen_task), out.put(r.chosen_theta), out.put(r.support_change);
+}
+void get(StateReader& in, LoopRecord& r) {
+  in.get(r.loop);
+  getAll(in, r.frames);
+  get(in, r.solution);
+  in.get(r.closure_before_deg), in.get(r.closure_before_mm), in.get(r.closure_after_deg), in.get(r.closure_after_mm);
+  in.get(r.turned_deg), in.get(r.pushes);
+  get(in, r.T_M_L);
+  in.get(r.inter_loop_global), in.get(r.inter_loop_fitness);
+  get(in, r.obb.T_W_B);
+  in.get(r.obb.extents), in.get(r.map_dims), in.get(r.counts);
+  getAll(in, r.candidates);
+  in.get(r.chosen_task), in.get(r.chosen_theta), in.get(r.support_change);
+}
+
+}  // namespace codec
+
+namespace {
+namespace fs = std::filesystem;
+
+void writeFile(const std::string& path, const std::string& bytes) {
+  const std::string temporary = path + ".partial";
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    out.write(bytes.data(), std::streamsize(bytes.size()));
+    if (!out.flush()) throw Error("cannot write the checkpoint file '" + temporary + "'; is the disk full?");
+  }
+  fs::rename(temporary, path);  // atomic: a kill leaves the old checkpoint or the new one
+}
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error("cannot read the checkpoint file '" + path + "'");
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+constexpr char kMagic[] = "AOM_CHECKPOINT";
+
+}  // namespace
+
+CheckpointStore::CheckpointStore(std::string run_directory) : run_directory_(std::move(run_directory)) {}
+
+std::string CheckpointStore::folder() const { return (fs::path(run_directory_) / "checkpoint").string(); }
+std::string CheckpointStore::path(const std::string& name) const { return (fs::path(folder()) / name).string(); }
+bool CheckpointStore::exists() const { return fs::is_regular_file(path("state.bin")); }
+
+void CheckpointStore::writeFramePoints(const FrameRecord& frame) const {
+  fs::create_directories(folder());
+  StateWriter out;
+  codec::putPoints(out, frame);
+  writeFile(path("frame_" + std::to_string(frame.loop + 1) + "_" + std::to_string(frame.index) + ".bin"), out.bytes());
+}
+
+void CheckpointStore::readFramePoints(FrameRecord& frame) const {
+  const std::string file = path("frame_" + std::to_string(frame.loop + 1) + "_" + std::to_string(frame.index) + ".bin");
+  const std::string bytes = readFile(file);
+  StateReader in(bytes, "'" + file + "'");
+  codec::getPoints(in, frame);
+  in.expectEnd();
+}
+
+void CheckpointStore::writeState(const std::string& pipeline_state, const std::string& host_state,
+                                 const std::vector<std::string>& appended_files) const {
+  fs::create_directories(folder());
+  StateWriter out;
+  out.put(std::string(kMagic));
+  out.put(codec::kCheckpointFormat);
+  out.put(std::uint64_t(appended_files.size()));
+  for (const std::string& name : appended_files) {
+    const fs::path file = fs::path(run_directory_) / name;
+    out.put(name);
+    out.put(std::int64_t(fs::exists(file) ? std::int64_t(fs::file_size(file)) : -1));
+  }
+  out.put(pipeline_state);
+  out.put(host_state);
+  writeFile(path("state.bin"), out.bytes());
+}
+
+CheckpointStore::Saved CheckpointStore::readState() const {
+  if (!exists())
+    throw Error("'" + run_directory_ + "' has no checkpoint (" + path("state.bin") +
+                "): it finished, or was started before checkpoints existed, or is not a run folder");
+  const std::string bytes = readFile(path("state.bin"));
+  StateReader in(bytes, "'" + path("state.bin") + "'");
+  if (in.read<std::string>() != kMagic || in.read<std::uint32_t>() != codec::kCheckpointFormat)
+    throw Error("'" + path("state.bin") + "' is not a checkpoint of this version of aom; start the run again");
+  const auto files = in.read<std::uint64_t>();
+  for (std::uint64_t i = 0; i < files; ++i) {
+    const fs::path file = fs::path(run_directory_) / in.read<std::string>();
+    const auto length = in.read<std::int64_t>();
+    if (length < 0)
+      fs::remove(file);
+    else if (fs::exists(file) && std::int64_t(fs::file_size(file)) > length)
+      fs::resize_file(file, std::uintmax_t(length));
+  }
+  Saved saved;
+  in.get(saved.pipeline_state);
+  in.get(saved.host_state);
+  in.expectEnd();
+  return saved;
+}
+
+void CheckpointStore::remove() const { fs::remove_all(folder()); }
+
+}  // namespace aom::pipeline

@@ -143,6 +143,7 @@ class Pipeline::Impl {
     for (int attempt = 0; attempt < 3; ++attempt) {
       Capture c;
       c.rgbd = p_.camera->capture();
+      if (observer_) observer_->onFrameCaptured(c.rgbd);
       c.segmentation = p_.segmenter->segment(c.rgbd, {last_centroid});
       if (c.segmentation.found && c.segmentation.object_W.size() >= 100) return c;
       log_.warn("capture " + std::to_string(attempt + 1) + ": " +
@@ -183,7 +184,18 @@ class Pipeline::Impl {
       p.history.loop = loop;
       p.history.step = record.pushes;
       const PushPlan plan = p_.push_planner->plan(p.latest.rgbd, p.latest.segmentation.object_W, p.history);
+      const auto push_start = Clock::now();
       const ActionResult pushed = p_.arm->push(plan.action);
+      if (observer_) {
+        ActionRecord action;
+        action.type = ActionRecord::Type::Push;
+        action.loop = loop;
+        action.attempt = record.pushes;
+        action.push = plan.action;
+        action.result = pushed;
+        action.call_s = seconds(push_start);
+        observer_->onAction(action);
+      }
       ++record.pushes;
       Capture current = capture(p.latest.segmentation.centroid_W);
       const InitialGuess guess =
@@ -403,7 +415,19 @@ class Pipeline::Impl {
       const planning::CandidateEvaluation& c = record.candidates[order[std::size_t(attempt)]];
       if (c.theta <= 0) break;
       log_.info("support change " + c.factors.task.name() + " (Θ " + fixed(c.theta, 4) + ")");
-      last = p_.arm->changeSupport({c.factors.task, record.obb});
+      const SupportChangeAction action{c.factors.task, record.obb};
+      const auto change_start = Clock::now();
+      last = p_.arm->changeSupport(action);
+      if (observer_) {
+        ActionRecord done;
+        done.type = ActionRecord::Type::SupportChange;
+        done.loop = record.loop;
+        done.attempt = attempt;
+        done.support_change = action;
+        done.result = last;
+        done.call_s = seconds(change_start);
+        observer_->onAction(done);
+      }
       if (last.success) {
         log_.info("support change done: " + last.message);
         record.chosen_task = c.factors.task.name();
@@ -436,6 +460,7 @@ class Pipeline::Impl {
   /// Everything the loops need to go on, after the step just done.
   void checkpoint() {
     if (!checkpoints_.enabled) return;
+    const auto started = Clock::now();
     StateWriter out;
     out.put(loop_);
     codec::put(out, prior_T_M_L_);
@@ -459,7 +484,10 @@ class Pipeline::Impl {
     std::vector<std::string> appended = Outputs::appendedFiles();
     if (checkpoints_.host != nullptr)
       for (auto& name : checkpoints_.host->appendedFiles()) appended.push_back(std::move(name));
-    store_.writeState(out.bytes(), checkpoints_.host != nullptr ? checkpoints_.host->save() : "", appended);
+    const std::string host = checkpoints_.host != nullptr ? checkpoints_.host->save() : "";
+    store_.writeState(out.bytes(), host, appended);
+    log_.debug("checkpoint: " + fixed(double(out.bytes().size() + host.size()) / 1e6, 1) + " MB in " +
+               fixed(seconds(started) * 1e3, 0) + " ms");
     if (checkpoints_.halt_after_steps > 0 && ++steps_checkpointed_ == checkpoints_.halt_after_steps) {
       log_.warn("halting after checkpoint " + std::to_string(steps_checkpointed_) + " (halt_after_steps, a test hook)");
       std::_Exit(kHaltExitCode);

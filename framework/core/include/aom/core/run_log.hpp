@@ -15,6 +15,7 @@ class RunLog {
   ~RunLog();
   void attachFile(const std::string& path);
   void write(LogLevel level, std::string_view source, std::string_view message);
+  void debug(std::string_view message) { write(LogLevel::Debug, "aom", message); }
   void info(std::string_view message) { write(LogLevel::Info, "aom", message); }
   void warn(std::string_view message) { write(LogLevel::Warn, "aom", message); }
   void error(std::string_view message) { write(LogLevel::Error, "aom", message); }

@@ -202,6 +202,25 @@ void CheckpointStore::readFramePoints(FrameRecord& frame) const {
   in.expectEnd();
 }
 
+void CheckpointStore::writeModel(int merges, const PointCloud& model_M) const {
+  fs::create_directories(folder());
+  StateWriter out;
+  codec::put(out, model_M);
+  writeFile(path("model_" + std::to_string(merges) + ".bin"), out.bytes());
+}
+
+void CheckpointStore::removeModelsBefore(int merges) const {
+  for (int older = 1; older < merges; ++older) fs::remove(path("model_" + std::to_string(older) + ".bin"));
+}
+
+void CheckpointStore::readModel(int merges, PointCloud& model_M) const {
+  const std::string file = path("model_" + std::to_string(merges) + ".bin");
+  const std::string bytes = readFile(file);
+  StateReader in(bytes, "'" + file + "'");
+  codec::get(in, model_M);
+  in.expectEnd();
+}
+
 void CheckpointStore::writeState(const std::string& pipeline_state, const std::string& host_state,
                                  const std::vector<std::string>& appended_files) const {
   fs::create_directories(folder());

@@ -321,6 +321,7 @@ class Pipeline::Impl {
     if (record.loop == 0) {
       record.T_M_L = Pose3::Identity();
       model_M_ = std::move(partial);
+      ++model_merges_;
       return;
     }
     perception::InterLoopOptions options;
@@ -335,6 +336,7 @@ class Pipeline::Impl {
               (r.succeeded ? "" : " - below inter_loop_min_fitness, kept anyway"));
     model_M_ = perception::removeStatisticalOutliers(
         perception::fuseVoxelGrid({model_M_, perception::transformed(partial, record.T_M_L)}, s_.model_voxel));
+    ++model_merges_;
   }
 
   /// OBB, voxel map, candidates and the decision to stop. True = stop.
@@ -469,7 +471,12 @@ class Pipeline::Impl {
     codec::put(out, result_.T_W_M);
     codec::putAll(out, loops_);
     codec::putAll(out, edges_);
-    codec::put(out, model_M_);
+    // The model before the state that refers to it: a kill in between leaves
+    // the old state with its own model file.
+    const bool new_model = model_merges_ != model_merges_written_;
+    if (new_model) store_.writeModel(model_merges_, model_M_);
+    model_merges_written_ = model_merges_;
+    out.put(model_merges_);
     out.put(current_.has_value());
     if (current_) {
       const LoopInProgress& p = *current_;
@@ -486,6 +493,7 @@ class Pipeline::Impl {
       for (auto& name : checkpoints_.host->appendedFiles()) appended.push_back(std::move(name));
     const std::string host = checkpoints_.host != nullptr ? checkpoints_.host->save() : "";
     store_.writeState(out.bytes(), host, appended);
+    if (new_model) store_.removeModelsBefore(model_merges_);
     log_.debug("checkpoint: " + fixed(double(out.bytes().size() + host.size()) / 1e6, 1) + " MB in " +
                fixed(seconds(started) * 1e3, 0) + " ms");
     if (checkpoints_.halt_after_steps > 0 && ++steps_checkpointed_ == checkpoints_.halt_after_steps) {
@@ -504,7 +512,10 @@ class Pipeline::Impl {
     codec::get(in, result_.T_W_M);
     codec::getAll(in, loops_);
     codec::getAll(in, edges_);
-    codec::get(in, model_M_);
+    in.get(model_merges_);
+    model_merges_written_ = model_merges_;
+    model_M_ = {};
+    if (model_merges_ > 0) store_.readModel(model_merges_, model_M_);
     current_.reset();
     if (in.read<bool>()) {
       LoopInProgress& p = current_.emplace();
@@ -549,6 +560,8 @@ class Pipeline::Impl {
   std::vector<LoopRecord> loops_;
   std::vector<LoopEdge> edges_;  ///< neighbour edges of the loop being recorded
   PointCloud model_M_;
+  int model_merges_ = 0;          ///< loops merged into model_M_ (names its checkpoint file)
+  int model_merges_written_ = 0;
 };
 
 Pipeline::Pipeline(const Plugins& plugins, const Settings& settings, core::RunLog& log, std::string run_directory,

@@ -10,6 +10,10 @@
 #include <utility>
 #include <vector>
 
+namespace aom {
+struct PointCloud;
+}
+
 namespace aom::pipeline {
 
 struct FrameRecord;
@@ -34,6 +38,13 @@ class CheckpointStore {
   /// The points of a kept frame, written once when it is kept.
   void writeFramePoints(const FrameRecord& frame) const;
   void readFramePoints(FrameRecord& frame) const;
+
+  /// The fused model after `merges` loop merges: it changes once a loop, so
+  /// it is written then, not with every step's state.
+  void writeModel(int merges, const PointCloud& model_M) const;
+  void readModel(int merges, PointCloud& model_M) const;
+  /// Once a state that refers to version `merges` is written.
+  void removeModelsBefore(int merges) const;
 
   /// Replaces state.bin atomically (write, then rename) with the pipeline's
   /// and the host's state and the current length of every appended file.

@@ -114,10 +114,27 @@ struct Result {
   double ocplane_fraction = 0.0;    ///< ocplane voxels / all voxels of the last map
 };
 
+/// One arm action as the pipeline asked for it and as the arm answered
+/// (what a recording keeps in actions.jsonl and a replay gives back).
+struct ActionRecord {
+  enum class Type : std::uint8_t { Push, SupportChange };
+  Type type = Type::Push;
+  int loop = 0;     ///< 0-based loop the action belongs to (a support change: the loop it ends)
+  int attempt = 0;  ///< push: pushes asked for before it in this loop; support change: 0, 1, ... per try
+  PushAction push;                     ///< when type == Push
+  SupportChangeAction support_change;  ///< when type == SupportChange
+  ActionResult result;                 ///< what the arm reported
+  double call_s = 0.0;                 ///< wall time of the arm call, seconds
+};
+
 /// Called on the host side; may read the world (evaluation), never feeds back.
 class Observer {
  public:
   virtual ~Observer() = default;
+  /// Every capture, kept or not (also the ones the segmenter rejected).
+  virtual void onFrameCaptured(const RgbdFrame&) {}
+  /// Every arm action, succeeded or not, right after the arm returned.
+  virtual void onAction(const ActionRecord&) {}
   virtual void onFrameKept(const FrameRecord&) {}
   virtual void onLoopDone(const LoopRecord&) {}
 };

@@ -29,6 +29,7 @@ add_subdirectory(perception)
 add_subdirectory(planning)
 add_subdirectory(evaluation)
 add_subdirectory(report)
+add_subdirectory(sweep)
 if(TARGET aom_planning AND TARGET aom_evaluation AND TARGET aom_perception)
   add_subdirectory(pipeline)
 endif()
@@ -45,7 +46,8 @@ add_executable(aom
   app/sim_preview.cpp
   app/modelling_run.cpp
   app/run_evaluation.cpp
+  app/sweep_command.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_config.cpp)
 target_include_directories(aom PRIVATE app)
-target_link_libraries(aom PRIVATE aom::framework aom_pipeline aom_evaluation aom_report nlohmann_json::nlohmann_json CLI11::CLI11 opencv_core opencv_imgproc opencv_imgcodecs)
+target_link_libraries(aom PRIVATE aom::framework aom_sweep aom_pipeline aom_evaluation aom_report nlohmann_json::nlohmann_json CLI11::CLI11 opencv_core opencv_imgproc opencv_imgcodecs)
 install(TARGETS aom RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT host)

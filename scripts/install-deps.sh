@@ -15,6 +15,7 @@ PACKAGES=(
   libmujoco-dev libosmesa6-dev libegl-dev libgl-dev
   libceres-dev libembree-dev libopen3d-dev liboctomap-dev liborocos-kdl-dev libtbb-dev
   libfreenect-dev libopenni2-dev
+  slurm-wlm munge
 )
 
 missing=()

@@ -154,3 +154,6 @@ if(TARGET aom_pipeline AND TARGET aom_sim)
     endif()
   endforeach()
 endif()
+
+# aom sweep: statistics, sweep files, runner, end to end, Slurm (labels sweep, slurm).
+add_subdirectory(sweep)

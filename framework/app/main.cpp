@@ -7,6 +7,7 @@
 
 #include "commands.hpp"
 #include "run_evaluation.hpp"
+#include "sweep_command.hpp"
 
 namespace {
 
@@ -69,6 +70,8 @@ int main(int argc, char** argv) {
   plugins->add_option("name", plugin_name, "plugin whose parameters to print");
   plugins->add_option("--plugin-path", plugin_paths, "also search this folder (repeatable)")->allow_extra_args(false);
 
+  const aom::app::SweepCommand sweep(app);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -98,6 +101,7 @@ int main(int argc, char** argv) {
     if (*eval) return aom::app::evalCommand(eval_folder);
     if (*preview) return aom::app::simPreviewCommand(preview_options, preview_out, preview_pushes);
     if (*plugins) return aom::app::pluginsCommand(plugin_name, plugin_paths);
+    if (sweep.selected()) return sweep.run();
   } catch (const std::exception& e) {
     std::cerr << "aom: " << e.what() << "\n";
     return aom::app::kExitFailure;

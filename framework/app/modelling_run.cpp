@@ -157,7 +157,14 @@ int runModelling(const core::ResolvedConfig& config, core::InstanceSet& instance
   const double wall_s = host.wallSeconds();
   const double compute_s = wall_s - deviceSeconds(instances.timings(), config);
   nlohmann::json metrics = runMetrics(result, instances.timings(), wall_s, compute_s);
-  if (truth != nullptr) metrics.update(evaluateAgainstTruth(run_directory, truth->objectMesh()));
+  if (truth != nullptr) {
+    try {
+      metrics.update(evaluateAgainstTruth(run_directory, truth->objectMesh()));
+    } catch (const Error& error) {  // e.g. a run that stopped before its first loop ended has no poses
+      metrics["evaluation_error"] = error.what();
+      log.warn(std::string("no evaluation against the truth: ") + error.what());
+    }
+  }
   const std::string metrics_path = (fs::path(run_directory) / "metrics.json").string();
   std::ofstream(metrics_path) << std::setw(2) << metrics << "\n";
   if (!result.loops.empty() && !result.model_M.empty()) {

@@ -10,3 +10,10 @@ foreach(library feasibility push_planners task_scorers meshers)
     add_subdirectory(${library})
   endif()
 endforeach()
+# Real data and real hardware: replay of recordings, the person-in-the-loop
+# arm, live cameras (built only when their driver library is found).
+foreach(library replay manual_arm kinect openni2)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${library}/CMakeLists.txt)
+    add_subdirectory(${library})
+  endif()
+endforeach()

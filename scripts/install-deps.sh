@@ -14,7 +14,7 @@ PACKAGES=(
   libopencv-dev libpcl-dev libcgal-dev
   libmujoco-dev libosmesa6-dev libegl-dev libgl-dev
   libceres-dev libembree-dev libopen3d-dev liboctomap-dev liborocos-kdl-dev libtbb-dev
-  libfreenect-dev libopenni2-dev
+  libfreenect-dev libopenni2-dev libopencv-contrib-dev
   slurm-wlm munge
 )
 

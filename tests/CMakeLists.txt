@@ -157,3 +157,49 @@ endif()
 
 # aom sweep: statistics, sweep files, runner, end to end, Slurm (labels sweep, slurm).
 add_subdirectory(sweep)
+
+# Real data and real hardware (issue 8): the recording format, the replay
+# plugins, record and replay through `aom run`, the manual arm, calibration
+# and the live cameras' conversions (no hardware needed).
+if(TARGET aom_recording AND TARGET aom_replay)
+  find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
+  find_package(nlohmann_json 3 REQUIRED)
+  set(hardware_test_sources
+    integration/test_support.cpp
+    replay/recording_test.cpp
+    replay/replay_plugins_test.cpp
+    replay/record_replay_end_to_end_test.cpp)
+  if(TARGET aom_manual_arm)
+    list(APPEND hardware_test_sources hardware/manual_arm_test.cpp)
+  endif()
+  if(TARGET aom_calibration)
+    list(APPEND hardware_test_sources hardware/calibration_test.cpp)
+  endif()
+  if(TARGET aom_depth_sensor_core)
+    list(APPEND hardware_test_sources hardware/depth_sensor_test.cpp)
+  endif()
+  aom_test(aom_hardware_tests DEPENDS aom aom_replay aom_fixtures SOURCES ${hardware_test_sources})
+  if(TARGET aom_calibration)
+    target_link_libraries(aom_hardware_tests PRIVATE aom_calibration)
+  endif()
+  if(TARGET aom_depth_sensor_core)
+    target_link_libraries(aom_hardware_tests PRIVATE aom_depth_sensor_core)
+  endif()
+  foreach(plugin_target aom_kinect aom_openni2)
+    if(TARGET ${plugin_target})
+      add_dependencies(aom_hardware_tests ${plugin_target})
+    endif()
+  endforeach()
+  if(TARGET aom_manual_arm)
+    add_dependencies(aom_hardware_tests aom_manual_arm)
+    target_link_libraries(aom_hardware_tests PRIVATE aom_manual_core opencv_imgproc)
+  endif()
+  target_include_directories(aom_hardware_tests PRIVATE integration support replay hardware)
+  target_link_libraries(aom_hardware_tests PRIVATE aom_recording nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs)
+  foreach(plugin_target aom_sim aom_table_cluster aom_opencv_features aom_registration aom_loop_optimizers
+                        aom_push_planners aom_feasibility aom_task_scorers aom_meshers)
+    if(TARGET ${plugin_target})
+      add_dependencies(aom_hardware_tests ${plugin_target})
+    endif()
+  endforeach()
+endif()

@@ -26,6 +26,7 @@ struct RunRequest {
   bool dry_run = false;               ///< stop after constructing and configuring every instance
   std::optional<std::string> resume;  ///< --resume RUN_DIR: continue that run from its checkpoint
   int halt_after_steps = 0;           ///< test hook: exit as if killed after this checkpoint
+  bool record = false;                ///< --record: keep every frame and action (TUM RGB-D layout)
 };
 int runCommand(const RunRequest& request);
 int validateCommand(const ConfigOptions& options);

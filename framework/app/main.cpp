@@ -6,6 +6,9 @@
 #include <aom/version.hpp>
 
 #include "commands.hpp"
+#ifdef AOM_HAVE_CALIBRATION
+#include "calibrate_command.hpp"
+#endif
 #include "run_evaluation.hpp"
 #include "sweep_command.hpp"
 
@@ -42,6 +45,10 @@ int main(int argc, char** argv) {
   std::string resume;
   run->add_option("--resume", resume, "continue the run in RUN_DIR from its last checkpoint (after a kill or crash)")
       ->type_name("RUN_DIR");
+  bool record = false;
+  run->add_flag("--record", record,
+                "keep every frame and arm action in the run folder (TUM RGB-D layout: rgb/, depth/, rgb.txt, "
+                "depth.txt, associations.txt, camera.yaml, actions.jsonl; in simulation groundtruth.txt and the mesh)");
   int halt_after_steps = 0;
   run->add_option("--halt-after-steps", halt_after_steps, "test hook: exit with code 75 after the N-th checkpoint")
       ->group("")  // hidden from --help
@@ -72,6 +79,23 @@ int main(int argc, char** argv) {
 
   const aom::app::SweepCommand sweep(app);
 
+#ifdef AOM_HAVE_CALIBRATION
+  aom::app::CalibrateOptions calibrate_options;
+  auto* calibrate = app.add_subcommand(
+      "calibrate", "the camera's pose in the table frame from a ChArUco board on the table (configs/boards/charuco_board.yaml)");
+  calibrate->add_option("config", calibrate_options.config.config, "config file (YAML) with the camera slot");
+  calibrate->add_option("--set", calibrate_options.config.overrides, "override a value: INSTANCE.KEY=VALUE (repeatable)")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);
+  calibrate->add_option("--plugin-path", calibrate_options.config.plugin_paths, "also search this folder (repeatable)")
+      ->allow_extra_args(false);
+  calibrate->add_option("--board", calibrate_options.board, "board file (default: the built-in configs/boards/charuco_board.yaml)");
+  calibrate->add_option("--out", calibrate_options.out,
+                        "camera file to write (default: the camera's pose_file, which the camera plugins read)");
+  calibrate->add_option("--frames", calibrate_options.frames, "captures fitted together")->check(CLI::Range(1, 1000));
+  calibrate->add_option("--board-image", calibrate_options.board_image, "write a printable PNG of the board and stop");
+#endif
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -95,6 +119,7 @@ int main(int argc, char** argv) {
       request.dry_run = dry_run;
       if (!resume.empty()) request.resume = resume;
       request.halt_after_steps = halt_after_steps;
+      request.record = record;
       return aom::app::runCommand(request);
     }
     if (*validate) return aom::app::validateCommand(validate_options);
@@ -102,6 +127,15 @@ int main(int argc, char** argv) {
     if (*preview) return aom::app::simPreviewCommand(preview_options, preview_out, preview_pushes);
     if (*plugins) return aom::app::pluginsCommand(plugin_name, plugin_paths);
     if (sweep.selected()) return sweep.run();
+#ifdef AOM_HAVE_CALIBRATION
+    if (*calibrate) {
+      if (calibrate_options.config.config.empty() && calibrate_options.board_image.empty()) {
+        std::cerr << "aom calibrate: give CONFIG (a config with the camera slot), or --board-image FILE\n";
+        return aom::app::kExitInvalid;
+      }
+      return aom::app::calibrateCommand(calibrate_options);
+    }
+#endif
   } catch (const std::exception& e) {
     std::cerr << "aom: " << e.what() << "\n";
     return aom::app::kExitFailure;

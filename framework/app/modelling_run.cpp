@@ -5,6 +5,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <memory>
 
 #include <nlohmann/json.hpp>
 
@@ -15,6 +16,7 @@
 #include "aom/core/run_log.hpp"
 #include "aom/evaluation/metrics.hpp"
 #include "aom/pipeline/pipeline.hpp"
+#include "aom/recording/recording.hpp"
 #include "aom/report/report.hpp"
 #include "run_evaluation.hpp"
 
@@ -24,24 +26,65 @@ namespace fs = std::filesystem;
 
 /// Host-side bookkeeping while the pipeline runs: the true object pose when
 /// a frame is kept (simulated worlds only) and the estimated poses, appended
-/// to truth_poses.csv and poses.csv after every loop. Nothing flows back.
+/// to truth_poses.csv and poses.csv after every loop; with --record, every
+/// capture and arm action in the TUM RGB-D layout (aom/recording). Nothing
+/// flows back.
 class RunRecorder final : public pipeline::Observer {
  public:
   RunRecorder(const GroundTruth* truth, std::string folder) : truth_(truth), folder_(std::move(folder)) {}
+  /// Keeps every frame and action in the run folder from now on.
+  void startRecording(const std::string& camera_source) {
+    recording_ = std::make_unique<recording::Writer>(folder_, camera_source);
+    if (truth_ != nullptr) recording_->writeObject(truth_->objectName(), truth_->objectMesh());
+  }
+  const recording::Writer* recording() const { return recording_.get(); }
+  void onFrameCaptured(const RgbdFrame& frame) override {
+    if (!recording_) return;
+    if (truth_ != nullptr) {
+      const Pose3 T_W_O = truth_->objectPose();
+      recording_->addFrame(frame, &T_W_O);
+    } else {
+      recording_->addFrame(frame, nullptr);
+    }
+  }
+  void onAction(const pipeline::ActionRecord& action) override {
+    if (!recording_) return;
+    recording::RecordedAction recorded;
+    recorded.type = action.type == pipeline::ActionRecord::Type::Push ? recording::RecordedAction::Type::Push
+                                                                       : recording::RecordedAction::Type::SupportChange;
+    recorded.loop = action.loop;
+    recorded.attempt = action.attempt;
+    recorded.push = action.push;
+    recorded.support_change = action.support_change;
+    recorded.result = action.result;
+    recorded.call_s = action.call_s;
+    recording_->addAction(recorded);
+  }
   void onFrameKept(const pipeline::FrameRecord& frame) override {
     if (truth_ != nullptr) pending_truth_.push_back({frame.loop, frame.index, truth_->objectPose()});
   }
   void onLoopDone(const pipeline::LoopRecord& loop) override {
+    if (recording_) {
+      std::vector<recording::RecordedEstimate> estimates;
+      for (const auto& c : loop.candidates) estimates.push_back({loop.loop, c.factors.task, c.factors.motion});
+      recording_->addEstimates(estimates);
+    }
     std::vector<FramePose> estimated;
     for (const auto& frame : loop.frames) estimated.push_back({frame.loop, frame.index, loop.T_M_L * frame.T_L});
     appendPoses((fs::path(folder_) / "poses.csv").string(), estimated);
     if (truth_ != nullptr) appendPoses((fs::path(folder_) / "truth_poses.csv").string(), pending_truth_);
     pending_truth_.clear();
   }
-  static std::vector<std::string> files() { return {"poses.csv", "truth_poses.csv"}; }
+  std::vector<std::string> files() const {
+    std::vector<std::string> names{"poses.csv", "truth_poses.csv"};
+    if (recording_)
+      for (auto& name : recording::Writer::appendedFiles()) names.push_back(std::move(name));
+    return names;
+  }
   void save(StateWriter& out) const {
     out.put(std::uint64_t(pending_truth_.size()));
     for (const auto& p : pending_truth_) out.put(p.loop), out.put(p.frame), out.put(Eigen::Matrix4d(p.pose.matrix()));
+    out.put(recording_ ? recording_->saveState() : std::string());
   }
   void restore(StateReader& in) {
     pending_truth_.resize(std::size_t(in.read<std::uint64_t>()));
@@ -49,12 +92,15 @@ class RunRecorder final : public pipeline::Observer {
       in.get(p.loop), in.get(p.frame);
       p.pose.matrix() = in.read<Eigen::Matrix4d>();
     }
+    const std::string recorder = in.read<std::string>();
+    if (recording_ && !recorder.empty()) recording_->restoreState(recorder);
   }
 
  private:
   const GroundTruth* truth_;
   std::string folder_;
   std::vector<FramePose> pending_truth_;
+  std::unique_ptr<recording::Writer> recording_;
 };
 
 /// The host's part of a checkpoint: every instance's state with the timings,
@@ -78,7 +124,7 @@ class HostCheckpoint final : public pipeline::HostState {
     in.get(wall_before_);
     in.expectEnd();
   }
-  std::vector<std::string> appendedFiles() const override { return RunRecorder::files(); }
+  std::vector<std::string> appendedFiles() const override { return recorder_.files(); }
   /// Wall time of the run, over every process that worked on it.
   double wallSeconds() const { return wall_before_ + std::chrono::duration<double>(Clock::now() - start_).count(); }
 
@@ -139,6 +185,22 @@ int runModelling(const core::ResolvedConfig& config, core::InstanceSet& instance
   const World* world = instances.get<World>("world");
   const GroundTruth* truth = world != nullptr ? GroundTruthAccess::of(*world) : nullptr;
   RunRecorder recorder(truth, run_directory);
+  // A resumed run keeps recording when it was recording (its folder has the lists).
+  const bool record = options.record || (options.resume && fs::exists(fs::path(run_directory) / "rgb.txt"));
+  if (record) {
+    const core::InstanceConfig* camera = config.find("camera");
+    try {
+      recorder.startRecording(camera != nullptr ? "aom run --record, camera '" + camera->id + "' (plugin " +
+                                                      camera->plugin->name + ")"
+                                                : "aom run --record");
+    } catch (const Error& error) {
+      log.error(std::string("cannot record: ") + error.what());
+      return 1;
+    }
+    log.info("recording every capture and arm action into " + run_directory +
+             " (TUM RGB-D layout: rgb/, depth/, rgb.txt, depth.txt, associations.txt, camera.yaml, actions.jsonl" +
+             (truth != nullptr ? ", groundtruth.txt, object_mesh.ply)" : ")"));
+  }
   HostCheckpoint host(instances, recorder, start);
   pipeline::CheckpointOptions checkpoints;
   checkpoints.enabled = true;
@@ -153,6 +215,12 @@ int runModelling(const core::ResolvedConfig& config, core::InstanceSet& instance
   } catch (const Error& error) {  // resume without a usable checkpoint
     log.error(error.what());
     return 1;
+  }
+  if (const recording::Writer* written = recorder.recording()) {
+    log.info("recorded " + std::to_string(written->frames()) + " frames into " + run_directory);
+    if (written->depthsOutOfRange() > 0)
+      log.warn("recording: " + std::to_string(written->depthsOutOfRange()) +
+               " depth values beyond 13.1 m (the 16-bit TUM range at factor 5000) were stored as no return");
   }
   const double wall_s = host.wallSeconds();
   const double compute_s = wall_s - deviceSeconds(instances.timings(), config);

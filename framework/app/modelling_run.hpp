@@ -14,6 +14,7 @@ namespace aom::app {
 struct ModellingOptions {
   bool resume = false;       ///< continue from the run folder's checkpoint
   int halt_after_steps = 0;  ///< test hook (pipeline::CheckpointOptions)
+  bool record = false;       ///< keep every frame and action (TUM RGB-D layout, aom/recording)
 };
 
 /// Returns an exit code: 0 when the run ended (complete or not, the reason is

@@ -21,6 +21,14 @@ target_include_directories(aom_sim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVA
 target_link_libraries(aom_sim_core
   PUBLIC aom::sdk
   PRIVATE mujoco::mujoco embree ${orocos_kdl_LIBRARIES} opencv_core opencv_imgproc opencv_imgcodecs)
+# The ChArUco board on the table (calibration_board) needs OpenCV's aruco (libopencv-contrib-dev).
+find_package(OpenCV 4 QUIET COMPONENTS aruco)
+if(TARGET opencv_aruco)
+  target_link_libraries(aom_sim_core PRIVATE opencv_aruco)
+  target_compile_definitions(aom_sim_core PRIVATE AOM_SIM_HAVE_ARUCO)
+else()
+  message(STATUS "aom_sim: OpenCV aruco not found (libopencv-contrib-dev): mujoco_world has no calibration board")
+endif()
 set_target_properties(aom_sim_core PROPERTIES POSITION_INDEPENDENT_CODE ON
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 

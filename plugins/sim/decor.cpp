@@ -2,6 +2,12 @@
 
 #include <algorithm>
 
+#include <aom/errors.hpp>
+#include <opencv2/imgproc.hpp>
+#ifdef AOM_SIM_HAVE_ARUCO
+#include <opencv2/aruco/charuco.hpp>
+#endif
+
 namespace aom::sim {
 
 namespace {
@@ -91,12 +97,17 @@ std::vector<Decor> makeDecor(const DecorConfig& config, std::mt19937_64& rng) {
     }
   decor.push_back({quad({{{-5, -5, -h}, {5, -5, -h}, {5, 5, -h}, {-5, 5, -h}}}, 1, 1), nullptr, {110, 110, 115}});
 
-  // Sheets: A4 or A5, anywhere on the table but not under the object.
+  // Sheets: A4 or A5, anywhere on the table but not under the object (nor over the board).
   std::uniform_real_distribution<double> x(-hx + 0.12, hx - 0.12), y(-hy + 0.12, hy - 0.12), yaw(-M_PI, M_PI);
   std::bernoulli_distribution a5(0.4);
+  const double board_radius =
+      config.board ? 0.5 * std::hypot((config.board->squares_x + 1) * config.board->square,
+                                      (config.board->squares_y + 1) * config.board->square)
+                   : 0.0;
   for (int placed = 0, tries = 0; placed < config.sheets && tries < 200 * (config.sheets + 1); ++tries) {
     const Eigen::Vector2d centre(x(rng), y(rng));
     if ((centre - config.keep_clear_centre).norm() < config.keep_clear_radius + 0.15) continue;
+    if (config.board && (centre - config.board->centre).norm() < board_radius + 0.15) continue;
     const double scale = a5(rng) ? 0.7071 : 1.0;
     const double w = 0.105 * scale, l = 0.1485 * scale, angle = yaw(rng);
     const Eigen::Rotation2Dd R(angle);
@@ -109,7 +120,66 @@ std::vector<Decor> makeDecor(const DecorConfig& config, std::mt19937_64& rng) {
     decor.push_back({quad(corners, 1, 1), sheetTexture(rng), {}});
     ++placed;
   }
+  if (config.board) decor.push_back(makeBoard(*config.board));
   return decor;
+}
+
+const std::vector<std::string>& boardDictionaries() {
+  static const std::vector<std::string> names{
+      "DICT_4X4_50", "DICT_4X4_100", "DICT_4X4_250", "DICT_4X4_1000", "DICT_5X5_50", "DICT_5X5_100",
+      "DICT_5X5_250", "DICT_5X5_1000", "DICT_6X6_50", "DICT_6X6_100", "DICT_6X6_250", "DICT_6X6_1000",
+      "DICT_7X7_50", "DICT_7X7_100", "DICT_7X7_250", "DICT_7X7_1000", "DICT_ARUCO_ORIGINAL"};
+  return names;
+}
+
+Pose3 boardPose(const BoardConfig& board) {
+  const double yaw = board.yaw_deg * M_PI / 180.0;
+  const Eigen::Vector3d x(std::cos(yaw), std::sin(yaw), 0.0), z(0.0, 0.0, -1.0);
+  Pose3 T_W_B = Pose3::Identity();
+  T_W_B.linear() << x, z.cross(x), z;
+  const Eigen::Vector3d half(board.squares_x * board.square / 2, board.squares_y * board.square / 2, 0.0);
+  T_W_B.translation() = Eigen::Vector3d(board.centre.x(), board.centre.y(), board.height) - T_W_B.linear() * half;
+  return T_W_B;
+}
+
+Decor makeBoard(const BoardConfig& board) {
+  const auto& names = boardDictionaries();
+  const auto found = std::find(names.begin(), names.end(), board.dictionary);
+  if (found == names.end())
+    throw ConfigError("board_dictionary", "unknown ArUco dictionary '" + board.dictionary + "'; use one of OpenCV's "
+                                          "predefined ones, e.g. DICT_4X4_50");
+#ifdef AOM_SIM_HAVE_ARUCO
+  // Drawn at 10 px per mm and averaged down to 1 texel per mm, so that texel i
+  // covers [i, i + 1) mm of the board within a twentieth of a millimetre.
+  constexpr int kFine = 10;
+  const int square_px = int(std::lround(board.square * 1000.0));
+  if (std::abs(square_px - board.square * 1000.0) > 1e-6)
+    throw ConfigError("board_square", "the simulated board needs a whole number of millimetres per square; got " +
+                                          std::to_string(board.square * 1000.0) + " mm");
+  const int margin_px = square_px / 2;
+  const auto dictionary = cv::aruco::getPredefinedDictionary(
+      cv::aruco::PREDEFINED_DICTIONARY_NAME(int(found - names.begin())));
+  const auto charuco =
+      cv::aruco::CharucoBoard::create(board.squares_x, board.squares_y, float(board.square), float(board.marker), dictionary);
+  const cv::Size fine((board.squares_x * square_px + 2 * margin_px) * kFine, (board.squares_y * square_px + 2 * margin_px) * kFine);
+  cv::Mat drawn, coarse, rgb;
+  charuco->draw(fine, drawn, margin_px * kFine, 1);
+  cv::resize(drawn, coarse, cv::Size(fine.width / kFine, fine.height / kFine), 0, 0, cv::INTER_AREA);
+  cv::cvtColor(coarse, rgb, cv::COLOR_GRAY2RGB);
+  auto texture = std::make_shared<Texture>();
+  texture->width = rgb.cols;
+  texture->height = rgb.rows;
+  texture->rgb.assign(rgb.data, rgb.data + rgb.total() * 3);
+  // Quad corners in the board frame: uv (0, 0) is the image's bottom-left, i.e. board (-m, H + m).
+  const double m = margin_px / 1000.0, w = board.squares_x * board.square, h = board.squares_y * board.square;
+  const Pose3 T_W_B = boardPose(board);
+  const std::array<Eigen::Vector3d, 4> corners{T_W_B * Eigen::Vector3d(-m, h + m, 0), T_W_B * Eigen::Vector3d(w + m, h + m, 0),
+                                               T_W_B * Eigen::Vector3d(w + m, -m, 0), T_W_B * Eigen::Vector3d(-m, -m, 0)};
+  return {quad(corners, 1, 1), texture, {}};
+#else
+  throw ConfigError("calibration_board", "this build of the simulation has no OpenCV aruco (libopencv-contrib-dev); "
+                                         "install it (scripts/install-deps.sh) and rebuild");
+#endif
 }
 
 }  // namespace aom::sim

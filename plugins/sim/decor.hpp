@@ -1,12 +1,38 @@
 #pragma once
 // The static scenery: table top and sides, floor, and colourful paper sheets
 // lying on the table as landmarks for the camera.
+#include <optional>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "sim_world.hpp"
 
 namespace aom::sim {
+
+/// A ChArUco calibration board lying face up on the table, as `aom calibrate`
+/// expects it (configs/boards/charuco_board.yaml holds the same defaults).
+struct BoardConfig {
+  int squares_x = 5;
+  int squares_y = 4;
+  double square = 0.045;  ///< m
+  double marker = 0.034;  ///< m
+  std::string dictionary = "DICT_4X4_50";
+  Eigen::Vector2d centre{-0.2, 0.0};  ///< board centre on the table, m
+  double yaw_deg = -90.0;             ///< direction of the board's x axis (squares_x) from +x about +z
+  double height = 0.0002;             ///< the printed surface above the table top, m
+};
+
+/// The board's frame B in the table frame W: OpenCV's ChArUco frame (origin at
+/// the outer corner of square (0, 0), x along squares_x, y along squares_y, z
+/// into the board, i.e. down into the table).
+Pose3 boardPose(const BoardConfig& board);
+/// The board as a textured quad, 1 texel per mm, with a white margin of half a
+/// square. Throws ConfigError("board_dictionary") for an unknown dictionary and
+/// ConfigError("calibration_board") when the library was built without OpenCV aruco.
+Decor makeBoard(const BoardConfig& board);
+/// The dictionary names makeBoard accepts (OpenCV's predefined ones).
+const std::vector<std::string>& boardDictionaries();
 
 struct DecorConfig {
   Eigen::Vector2d table_size{1.2, 0.8};
@@ -14,6 +40,7 @@ struct DecorConfig {
   int sheets = 5;
   Eigen::Vector2d keep_clear_centre = Eigen::Vector2d::Zero();  ///< no sheet under the object
   double keep_clear_radius = 0.2;
+  std::optional<BoardConfig> board;  ///< a calibration board; no sheet over it either
 };
 
 std::vector<Decor> makeDecor(const DecorConfig& config, std::mt19937_64& rng);

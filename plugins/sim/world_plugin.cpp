@@ -56,6 +56,16 @@ class MujocoWorld final : public World, public SimWorld {
     s.real("timestep", 0.002, "s", "physics time step").range(0.0002, 0.01);
     s.real("friction_jitter", 0.0, "", "friction scaled by U(1-j, 1+j) per seed (robustness runs)").range(0.0, 0.9);
     s.real("settle_seconds", 2.0, "s", "longest settling time before the first frame").range(0.0, 30.0);
+    // A ChArUco board for `aom calibrate` (defaults: configs/boards/charuco_board.yaml).
+    s.flag("calibration_board", false, "lay a ChArUco calibration board on the table (for aom calibrate)");
+    s.integers("board_squares", {5, 4}, "", "board squares along its x and y").range(3, 30).elements(2);
+    s.real("board_square", 0.045, "m", "board square side (whole millimetres)").range(0.005, 0.5);
+    s.real("board_marker", 0.034, "m", "ArUco marker side, less than the square").range(0.003, 0.5);
+    s.choice("board_dictionary", "DICT_4X4_50", boardDictionaries(), "ArUco dictionary of the board's markers");
+    s.reals("board_pose", {-0.2, 0.0, -90.0}, "m, m, deg",
+            "board centre x, y on the table and the direction of its x axis (squares along x) from +x")
+        .elements(3);
+    s.real("board_height", 0.0002, "m", "the board's printed surface above the table top").range(0.0, 0.05);
     return s;
   }
 
@@ -97,6 +107,7 @@ class MujocoWorld final : public World, public SimWorld {
     decor.sheets = int(params.integer("paper_sheets"));
     decor.keep_clear_centre = {start[0], start[1]};
     decor.keep_clear_radius = 0.5 * object_.bounds().sizes().head<2>().norm();
+    if (params.flag("calibration_board")) decor.board = readBoard(params, decor);
     decor_ = makeDecor(decor, rng);
     physics_->settle(params.real("settle_seconds"));
     log().info("object '" + object_.name + "' (" + object_.source + ") settled after " +
@@ -110,6 +121,59 @@ class MujocoWorld final : public World, public SimWorld {
   void onRestoreState(StateReader& in) override { physics_->restoreState(in); }
 
  private:
+  /// The board's parameters, checked: marker inside its square, board on the table, not under the object.
+  BoardConfig readBoard(const Params& params, const DecorConfig& decor) const {
+    BoardConfig board;
+    board.squares_x = int(params.integers("board_squares")[0]);
+    board.squares_y = int(params.integers("board_squares")[1]);
+    board.square = params.real("board_square");
+    board.marker = params.real("board_marker");
+    board.dictionary = params.text("board_dictionary");
+    board.centre = {params.reals("board_pose")[0], params.reals("board_pose")[1]};
+    board.yaw_deg = params.reals("board_pose")[2];
+    board.height = params.real("board_height");
+    if (board.marker >= board.square)
+      throw ConfigError("board_marker", "the marker (" + std::to_string(board.marker) + " m) must be smaller than its square (" +
+                                            std::to_string(board.square) + " m)");
+    // The board's corners (with its white margin of half a square) on the table and clear of the object.
+    const Pose3 T_W_B = boardPose(board);
+    const double m = board.square / 2, w = board.squares_x * board.square, h = board.squares_y * board.square;
+    for (const Eigen::Vector3d& corner : {Eigen::Vector3d(-m, -m, 0), Eigen::Vector3d(w + m, -m, 0),
+                                          Eigen::Vector3d(w + m, h + m, 0), Eigen::Vector3d(-m, h + m, 0)}) {
+      const Eigen::Vector3d p = T_W_B * corner;
+      if (std::abs(p.x()) > decor.table_size.x() / 2 || std::abs(p.y()) > decor.table_size.y() / 2)
+        throw ConfigError("board_pose", "the board reaches beyond the table at (" + std::to_string(p.x()) + ", " +
+                                            std::to_string(p.y()) + ") m; move it (board_pose) or shrink it (board_square)");
+    }
+    // The object's footprint where it starts (its bounds turned by the start yaw) must not touch
+    // the board (with its margin): no separating axis between the two rectangles means overlap.
+    const Eigen::AlignedBox3f bounds = object_.bounds();
+    const double yaw = params.reals("object_start")[2] * M_PI / 180.0;
+    const Eigen::Rotation2Dd turn(yaw);
+    std::vector<Eigen::Vector2d> object, sheet;
+    for (const auto& [a, b] : {std::pair{0, 0}, {1, 0}, {1, 1}, {0, 1}}) {
+      const Eigen::Vector2d local(a ? bounds.max().x() : bounds.min().x(), b ? bounds.max().y() : bounds.min().y());
+      object.push_back(decor.keep_clear_centre + turn * local);
+      sheet.push_back((T_W_B * Eigen::Vector3d(a ? w + m : -m, b ? h + m : -m, 0)).head<2>());
+    }
+    const auto separated = [](const std::vector<Eigen::Vector2d>& p, const std::vector<Eigen::Vector2d>& q) {
+      for (std::size_t i = 0; i < 4; ++i) {
+        const Eigen::Vector2d edge = p[(i + 1) % 4] - p[i], axis(-edge.y(), edge.x());
+        double p_lo = 1e9, p_hi = -1e9, q_lo = 1e9, q_hi = -1e9;
+        for (const auto& x : p) p_lo = std::min(p_lo, axis.dot(x)), p_hi = std::max(p_hi, axis.dot(x));
+        for (const auto& x : q) q_lo = std::min(q_lo, axis.dot(x)), q_hi = std::max(q_hi, axis.dot(x));
+        if (p_hi < q_lo || q_hi < p_lo) return true;
+      }
+      return false;
+    };
+    if (!separated(object, sheet) && !separated(sheet, object))
+      throw ConfigError("board_pose", "the board (with its white margin) would lie under the object, which starts at (" +
+                                          std::to_string(decor.keep_clear_centre.x()) + ", " +
+                                          std::to_string(decor.keep_clear_centre.y()) +
+                                          ") m; move the board (board_pose) or the object (object_start)");
+    return board;
+  }
+
   void checkFitsOnTable(const PhysicsConfig& config) const {
     const Eigen::Vector3f size = object_.bounds().sizes();
     const double footprint = std::hypot(size.x(), size.y()) / 2;

@@ -1,5 +1,6 @@
 #include "aom/perception/inter_loop.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <pcl/features/fpfh.h>
 #include <pcl/features/normal_3d.h>
 #include <pcl/filters/voxel_grid.h>
@@ -85,6 +86,31 @@ std::vector<Pose3> globalCandidates(const PointCloud& source, const PointCloud& 
   return candidates;
 }
 
+/// A candidate and its half-turn twins about the model's principal axes
+/// through its centroid. A box's global solutions come in such twins that fit
+/// alike; which one RANSAC finds depends on its draws (and on the PCL build),
+/// so every twin is offered and the prior chooses (registerLoop).
+std::vector<Pose3> withSymmetricTwins(const std::vector<Pose3>& candidates, const PointCloud& model) {
+  if (model.empty()) return candidates;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const auto& p : model.xyz) centroid += p.cast<double>();
+  centroid /= double(model.size());
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  for (const auto& p : model.xyz) covariance += (p.cast<double>() - centroid) * (p.cast<double>() - centroid).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> axes(covariance);
+  std::vector<Pose3> all;
+  for (const Pose3& T : candidates) {
+    all.push_back(T);
+    for (int axis = 0; axis < 3; ++axis) {
+      Pose3 half_turn = Pose3::Identity();
+      half_turn.linear() = Eigen::AngleAxisd(M_PI, axes.eigenvectors().col(axis)).toRotationMatrix();
+      half_turn.translation() = centroid - half_turn.linear() * centroid;
+      all.push_back(half_turn * T);
+    }
+  }
+  return all;
+}
+
 }  // namespace
 
 InterLoopResult registerLoop(const PointCloud& loop_model, const PointCloud& model, const Pose3& prior, Registration& icp,
@@ -100,7 +126,7 @@ InterLoopResult registerLoop(const PointCloud& loop_model, const PointCloud& mod
   // candidates that fit, keep the one nearest the prior.
   result.used_global = true;
   double best_angle = INFINITY;
-  for (const Pose3& candidate : globalCandidates(loop_model, model, options)) {
+  for (const Pose3& candidate : withSymmetricTwins(globalCandidates(loop_model, model, options), model)) {
     const RegistrationResult refined = icp.align(loop_model, model, candidate);
     const double angle = Eigen::AngleAxisd(refined.T_target_source.linear() * prior.linear().transpose()).angle();
     const bool fits = refined.fitness >= options.min_fitness;

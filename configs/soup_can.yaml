@@ -1,4 +1,25 @@
-# The default job on the generated soup_can.
+# The default job on the generated soup_can (a 66 x 102 mm cylinder with a printed label).
 extends: default.yaml
 run: {name: soup_can}
 world: {object: soup_can}
+push_planner:
+  # A round side turns only by the friction at the fingers, which needs the contact well off the push line
+  # through the axis: 20 mm in from the footprint's edge (13 mm off the axis) it turned 1-3 deg a push,
+  # 20-30 mm off the axis 15-40 deg (measured with pushes from ground truth).
+  edge_inset: 0.008
+  push_distance: 0.03
+  push_height: 0.04
+registration:
+  # Turning about its axis changes nothing of its shape: only the colour holds that rotation, and the
+  # default 20 iterations at the fine level end before it settles (frames dropped as "not converged").
+  max_iterations: [30, 80]
+loop_optimizer: {plugin: pose_graph}
+stability_checker:
+  # Lying on its round side it rolls away, yet the points within 5 mm of the table form a 36 mm strip that
+  # holds the centre of mass 18 mm inside; on an end the margin is ~30 mm. 22 mm refuses the round sides.
+  plugin: support_polygon
+  min_margin: 0.022
+pipeline:
+  # 102 mm tall on 66 mm: it stands at 1.55 from the start and loop 1 turns it there; upside down (the
+  # support change that shows its bottom) it stands the same.
+  max_height_ratio: 1.8

@@ -367,31 +367,43 @@ class LeftmostEdge final : public PushPlanner {
   /// The side points in the left `segment_fraction` of the sides' own image extent:
   /// the sides', not the whole object's, so that a top face reaching further left
   /// (a side seen too obliquely to return depth) does not leave the band empty.
-  std::vector<std::size_t> leftBand(const ObjectView& view, const std::vector<std::size_t>& side) const {
+  std::vector<std::size_t> leftBand(const ObjectView& view, const std::vector<std::size_t>& side,
+                                    double fraction) const {
     std::vector<double> columns;
     for (const std::size_t i : side) columns.push_back(view.columns[i]);
     const double left = quantile(columns, 0.005);
-    const double limit = left + segment_fraction_ * (quantile(columns, 0.995) - left);
+    const double limit = left + fraction * (quantile(columns, 0.995) - left);
     std::vector<std::size_t> band;
     for (const std::size_t i : side)
       if (view.columns[i] <= limit) band.push_back(i);
     return band;
   }
 
+  /// The face in the left band; when the band holds no face (a narrow face
+  /// seen head-on: the cracker box's 72 mm end fills 57 columns, its left band
+  /// 14 mm, shorter than a RANSAC sample must span), the band doubles until one fits.
   Segment fitLeftFace(const RgbdFrame& frame, const ObjectView& view) const {
     const std::vector<std::size_t> side = sidePoints(view);
     if (side.size() < min_points_) noFace(side.size(), "points on the object's sides", view);
-    const std::vector<std::size_t> band = leftBand(view, side);
-    if (band.size() < min_points_) noFace(band.size(), "side points in the left band", view);
-    std::vector<std::size_t> inliers = ransacLine(view, band);
-    Segment segment;
-    for (int refit = 0; refit < 2; ++refit) {  // least squares on the consensus, then its own inliers
-      if (inliers.size() < min_points_) noFace(inliers.size(), "points on one vertical face", view);
-      segment = lineThrough(view, inliers);
-      inliers = within(view, band, segment);
+    std::size_t found = 0;
+    for (double fraction = segment_fraction_;; fraction = std::min(1.0, 2 * fraction)) {
+      const std::vector<std::size_t> band = leftBand(view, side, fraction);
+      if (band.size() >= min_points_) {
+        std::vector<std::size_t> inliers = ransacLine(view, band);
+        Segment segment;
+        for (int refit = 0; refit < 2 && inliers.size() >= min_points_; ++refit) {  // least squares, then its inliers
+          segment = lineThrough(view, inliers);
+          inliers = within(view, band, segment);
+        }
+        if (inliers.size() >= min_points_) {
+          orient(frame, view, inliers, segment);
+          return segment;
+        }
+        found = std::max(found, inliers.size());
+      }
+      if (fraction >= 1.0) break;
     }
-    orient(frame, view, inliers, segment);
-    return segment;
+    noFace(found, "points on one vertical face in any left band up to the whole width", view);
   }
 
   [[noreturn]] void noFace(std::size_t found, const char* what, const ObjectView& view) const {

@@ -2,7 +2,6 @@
 // gripper through physics; reachability and path cost from a Barrett WAM model.
 #include <random>
 #include <sstream>
-#include <sstream>
 
 #include <aom/arm.hpp>
 #include <aom/world.hpp>
@@ -49,6 +48,9 @@ struct GraspPlan {
   std::string problem;               ///< why no plan exists
 };
 
+/// The support side is released this far above the table.
+constexpr double kPlaceGap = 0.004;
+
 class SimArm final : public Arm, private MotionCostModel {
  public:
   static constexpr const char* kSummary = "world's floating gripper through physics; WAM 7-DoF reach and path cost";
@@ -70,6 +72,8 @@ class SimArm final : public Arm, private MotionCostModel {
     s.real("clearance", 0.03, "m", "distance kept before contact and after release").range(0.005, 0.2);
     s.real("safe_height", 0.2, "m", "lowest height of free-space moves above the table").range(0.05, 1.0);
     s.real("push_noise", 0.0, "m", "std of a random offset of every push contact (robustness runs)").range(0, 0.05);
+    s.real("push_tilt_deg", 20.0, "deg", "pushing, the closed fingers lean this far from vertical with their tips "
+                                         "leading, so that the palm stays behind the face they push").range(0, 45);
     return s;
   }
 
@@ -86,6 +90,7 @@ class SimArm final : public Arm, private MotionCostModel {
     clearance_ = params.real("clearance");
     safe_height_ = params.real("safe_height");
     push_noise_ = params.real("push_noise");
+    push_tilt_ = params.real("push_tilt_deg") * M_PI / 180;
     rng_.seed(context.seed());
     if (check_reach_ && !reachableAnywhere())
       throw ConfigError("base_position", "from this base the WAM reaches no point above the table centre; move the base "
@@ -139,7 +144,7 @@ class SimArm final : public Arm, private MotionCostModel {
     Pose3 intended = Pose3::Identity();
     for (const GraspPlan& step : steps) {
       if (std::string problem = executeStep(step); !problem.empty()) return failure(problem);
-      intended = step.placed * step.grasp.inverse() * intended;
+      intended = settledMotion(step) * intended;
     }
     if (std::string problem = onTableProblem(); !problem.empty()) return failure(problem);
     const Eigen::Vector3d down_now = physics.objectPose().linear() * support_O;
@@ -164,7 +169,7 @@ class SimArm final : public Arm, private MotionCostModel {
       const GraspPlan first = graspPlan({{action.task.approach, middle}, action.obb});
       if (!first.problem.empty()) continue;
       SupportChangeAction next{{ObbSide::PosZ, action.task.support}, action.obb};
-      next.obb.T_W_B = first.placed * first.grasp.inverse() * action.obb.T_W_B;
+      next.obb.T_W_B = settledMotion(first) * action.obb.T_W_B;
       next.task.approach = sideFacingUp(next.obb);
       GraspPlan second = graspPlan(next);
       if (!second.problem.empty()) continue;
@@ -174,6 +179,17 @@ class SimArm final : public Arm, private MotionCostModel {
     single.problem = "unreachable: no one- or two-step grasp puts " + std::string(toString(action.task.support)) +
                      " down from " + toString(action.task.approach);
     return {single};
+  }
+
+  /// Released kPlaceGap above the table, the object drops onto it: the motion
+  /// from before the grasp to where it comes to rest, as far as the OBB tells
+  /// (the prior for registering the next loop stood 4 mm too high without the
+  /// drop; ICP corrects that on a box, but on a flipped can only its round
+  /// side overlaps the last loop and nothing constrains the axis).
+  static Pose3 settledMotion(const GraspPlan& step) {
+    Pose3 drop = Pose3::Identity();
+    drop.translation().z() = -kPlaceGap;
+    return drop * step.placed * step.grasp.inverse();
   }
 
   static ObbSide sideFacingUp(const Obb& obb) {
@@ -195,7 +211,13 @@ class SimArm final : public Arm, private MotionCostModel {
       if (physics.moveGripper(w.T_W_G, speed_ * w.speed_scale, angular_speed_).unstable) return "physics unstable";
       trace(w.name);
     }
-    physics.setOpening(0.0, 0.8);
+    // Close by ramping the fingers' target over 0.5 s, then hold. A step to 0
+    // slammed the 50 g fingers at metres a second into the object: into a
+    // mesh's hull (MuJoCo's MPR) so deep that they came out on the far side
+    // (YCB cracker box and tomato can: opening -0.02, nothing grasped).
+    constexpr int kCloseSteps = 25;
+    for (int k = 1; k <= kCloseSteps; ++k) physics.setOpening(plan.open_width * (1.0 - double(k) / kCloseSteps), 0.02);
+    physics.setOpening(0.0, 0.3);
     trace("closed");
     if (physics.fingerOpening() < 0.005) return "grasp slipped: nothing between the fingers after closing";
     physics.moveGripper(plan.lifted, push_speed_, angular_speed_);
@@ -215,19 +237,46 @@ class SimArm final : public Arm, private MotionCostModel {
 
   // --- plans -------------------------------------------------------------
 
+  /// The push plan (below) with the largest tilt the WAM reaches: push_tilt,
+  /// else 3/4 or 1/2 of it. Tips leaning towards the WAM's base are what it
+  /// reaches least (at 20 deg it missed 8 of 37 pushes straight towards it, at
+  /// 0 deg none); at 10 deg the palm still stays 6 mm behind the tips' edge.
   std::vector<Waypoint> pushPlan(const PushAction& a) const {
+    std::vector<Waypoint> plan = pushPlan(a, push_tilt_);
+    if (!check_reach_ || estimatePath(plan).reachable) return plan;
+    for (const double share : {0.75, 0.5}) {
+      std::vector<Waypoint> less = pushPlan(a, share * push_tilt_);
+      if (estimatePath(less).reachable) return less;
+    }
+    return plan;
+  }
+
+  /// A push: the closed fingers side by side across the push direction (the
+  /// closing axis horizontal and across it), tilted by `tilt` about that
+  /// axis so the tips lead. The leading edge of the tips meets the face at the
+  /// contact point; the palm (wider than the fingers along the push) stays
+  /// behind and above it. With the closing axis along the push, as before, the
+  /// palm overhung the face by ~8 cm at ~0.13 m and pushed (and tipped) any
+  /// object taller than that; untilted, it still leads the fingers by 1 cm.
+  std::vector<Waypoint> pushPlan(const PushAction& a, double tilt) const {
     const Eigen::Vector3d dir = Eigen::Vector3d(a.direction_W.x(), a.direction_W.y(), 0.0).normalized();
-    const Eigen::Matrix3d R = gripperRotation(-Eigen::Vector3d::UnitZ(), dir);
-    const double thickness = world_->physics().config().gripper.finger_thickness;
-    const double tip_z = std::max(0.004, a.contact_W.z() - 0.02);  // the pads straddle the contact height
-    const Eigen::Vector3d pre = Eigen::Vector3d(a.contact_W.x(), a.contact_W.y(), tip_z) - dir * (thickness + clearance_);
+    const Eigen::Vector3d up_W = Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d approach = -std::cos(tilt) * up_W + std::sin(tilt) * dir;
+    const Eigen::Matrix3d R = gripperRotation(approach, up_W.cross(dir));
+    const GripperConfig& gripper = world_->physics().config().gripper;
+    // Tool frame x points against the push: the tips' leading edge is at -x, their lowest (trailing) edge at +x.
+    const Eigen::Vector3d lead = R * Eigen::Vector3d(-gripper.finger_width / 2, 0, 0);
+    Eigen::Vector3d tool = a.contact_W - lead;
+    tool.z() = std::max(tool.z(), 0.004 + lead.z());  // the trailing edge lies lead.z() below the tool point
+    const Eigen::Vector3d pre = tool - dir * clearance_;
     const Eigen::Vector3d end = pre + dir * (clearance_ + a.distance);
+    const Eigen::Vector3d back = end - dir * clearance_;
     const Eigen::Vector3d up(0, 0, safe_height_);
     return {{"above the push", pose(R, Eigen::Vector3d(pre.x(), pre.y(), 0) + up)},
             {"before contact", pose(R, pre)},
             {"push", pose(R, end), push_speed_ / speed_},
-            {"back off", pose(R, end - dir * clearance_)},
-            {"lift", pose(R, Eigen::Vector3d(end.x(), end.y(), 0) + up)},
+            {"back off", pose(R, back)},
+            {"lift", pose(R, Eigen::Vector3d(back.x(), back.y(), 0) + up)},  // straight up, clear of the face
             {"park", world_->physics().config().gripper_park}};
   }
 
@@ -287,7 +336,7 @@ class SimArm final : public Arm, private MotionCostModel {
     }
     // After the turn the support face lies this far below the tool point.
     const double below = obb.extents[support_axis] / 2 - g_B.dot(n2_B);
-    plan.placed = pose(R_rot * R_grasp, Eigen::Vector3d(g.x(), g.y(), below + 0.004));
+    plan.placed = pose(R_rot * R_grasp, Eigen::Vector3d(g.x(), g.y(), below + kPlaceGap));
     const Eigen::Vector3d back = -(R_rot * R_grasp).col(2);
     plan.retreat = pose(R_rot * R_grasp, plan.placed.translation() + back * 0.08 + Eigen::Vector3d(0, 0, 0.02));
     return plan;
@@ -382,6 +431,7 @@ class SimArm final : public Arm, private MotionCostModel {
   std::unique_ptr<WamKinematics> wam_;
   bool check_reach_ = true;
   double speed_ = 0.15, push_speed_ = 0.05, angular_speed_ = 1.2, clearance_ = 0.03, safe_height_ = 0.2, push_noise_ = 0.0;
+  double push_tilt_ = 20.0 * M_PI / 180;
   std::mt19937_64 rng_;
 };
 

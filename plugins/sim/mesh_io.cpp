@@ -15,6 +15,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <string>
@@ -637,9 +638,98 @@ bool isCoacdPart(const fs::path& file) {
   return lower(file.extension().string()) == ".stl" && file.stem().string().find("_coacd_") != std::string::npos;
 }
 
-/// One ConvexHull part per `*_coacd_*.stl` beside the mesh, in name order;
-/// without any, the hull of all mesh vertices. All STLs of the folder count,
-/// so keep one object per folder (as the YCB layout does).
+/// Facet planes (n, d: n.x <= d inside) of the convex hull of a few points, by
+/// brute force over point triples; empty when there are too many points or
+/// they span no volume.
+std::vector<Eigen::Vector4d> hullPlanes(const std::vector<Eigen::Vector3f>& points_f) {
+  std::vector<Eigen::Vector4d> planes;
+  const std::size_t n = points_f.size();
+  if (n < 4 || n > 128) return planes;
+  std::vector<Eigen::Vector3d> p;
+  for (const auto& q : points_f) p.push_back(q.cast<double>());
+  constexpr double kEps = 1e-7;  // m; coplanar points on a facet
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j)
+      for (std::size_t k = j + 1; k < n; ++k) {
+        Eigen::Vector3d normal = (p[j] - p[i]).cross(p[k] - p[i]);
+        if (normal.norm() < 1e-10) continue;
+        normal.normalize();
+        double above = 0, below = 0;
+        for (const auto& q : p) {
+          const double s = normal.dot(q - p[i]);
+          above = std::max(above, s), below = std::min(below, s);
+        }
+        if (above > kEps && below < -kEps) continue;  // points on both sides: not a facet
+        if (above > kEps) normal = -normal;
+        const Eigen::Vector4d plane(normal.x(), normal.y(), normal.z(), normal.dot(p[i]));
+        bool known = false;
+        for (const auto& other : planes) known |= (other - plane).norm() < 1e-6;
+        if (!known) planes.push_back(plane);
+      }
+  return planes;
+}
+
+/// How far a point lies outside a hull (negative: inside), the largest facet
+/// distance: exact inside and across a facet, a lower bound near edges.
+double outside(const std::vector<Eigen::Vector4d>& planes, const Eigen::Vector3d& x) {
+  double worst = -std::numeric_limits<double>::infinity();
+  for (const auto& plane : planes) worst = std::max(worst, plane.head<3>().dot(x) - plane.w());
+  return worst;
+}
+
+/// The points of `points` that lie furthest along 256 directions spread over
+/// the sphere (a Fibonacci lattice): the hull's shape in a few hundred points.
+/// MuJoCo 2.2 let a hull of thousands of scanned vertices sink into the table
+/// (the cracker box rested 12 deg tilted) and then blew up.
+std::vector<Eigen::Vector3f> supportPoints(const std::vector<Eigen::Vector3f>& points) {
+  constexpr int kDirections = 256;
+  std::vector<Eigen::Vector3f> extreme;
+  for (int i = 0; i < kDirections; ++i) {
+    const double z = 1.0 - (2.0 * i + 1.0) / kDirections, r = std::sqrt(1.0 - z * z);
+    const double phi = i * M_PI * (3.0 - std::sqrt(5.0));
+    const Eigen::Vector3f d(float(r * std::cos(phi)), float(r * std::sin(phi)), float(z));
+    std::size_t best = 0;
+    for (std::size_t k = 1; k < points.size(); ++k)
+      if (points[k].dot(d) > points[best].dot(d)) best = k;
+    extreme.push_back(points[best]);
+  }
+  return uniquePoints(std::move(extreme));
+}
+
+/// Convex decompositions are approximations: the YCB `*_coacd_*` parts have
+/// 18 vertices each and stand up to 1.5 mm below the scanned bottom of the
+/// cracker box, so its bottom was a 4.7 mm bulge that it rocked on (8 deg) and
+/// toppled from after a few pushes. Each part's points become the mesh
+/// vertices that belong to it: the vertices within `kShare` of the part's hull
+/// (so parts cut by a plane still touch), and each other vertex with the part
+/// it lies nearest. The hulls then follow the scanned surface; a part that
+/// would get too few vertices keeps its own points.
+void fitPartsToMesh(std::vector<CollisionPart>& parts, const RenderMesh& mesh) {
+  constexpr double kShare = 0.002;  // m
+  std::vector<std::vector<Eigen::Vector4d>> planes;
+  for (const CollisionPart& part : parts) planes.push_back(hullPlanes(part.points));
+  for (const auto& p : planes)
+    if (p.empty()) return;  // a part too large or flat for the brute-force hull: keep the decomposition as it is
+  std::vector<std::vector<Eigen::Vector3f>> members(parts.size());
+  for (const Eigen::Vector3f& v : uniquePoints(mesh.positions)) {
+    std::size_t nearest = 0;
+    double best = std::numeric_limits<double>::infinity();
+    bool shared = false;
+    for (std::size_t k = 0; k < parts.size(); ++k) {
+      const double d = outside(planes[k], v.cast<double>());
+      if (d <= kShare) members[k].push_back(v), shared = true;
+      if (d < best) best = d, nearest = k;
+    }
+    if (!shared) members[nearest].push_back(v);
+  }
+  for (std::size_t k = 0; k < parts.size(); ++k)
+    if (members[k].size() >= 10) parts[k].points = supportPoints(members[k]);
+}
+
+/// One ConvexHull part per `*_coacd_*.stl` beside the mesh, in name order,
+/// fitted to the mesh's vertices (fitPartsToMesh); without any, the hull of
+/// all mesh vertices. All STLs of the folder count, so keep one object per
+/// folder (as the YCB layout does).
 std::vector<CollisionPart> collisionParts(const fs::path& mesh_path, const RenderMesh& mesh) {
   std::vector<fs::path> files;
   std::error_code error;
@@ -658,6 +748,8 @@ std::vector<CollisionPart> collisionParts(const fs::path& mesh_path, const Rende
     CollisionPart hull;
     hull.points = uniquePoints(mesh.positions);
     parts.push_back(std::move(hull));
+  } else {
+    fitPartsToMesh(parts, mesh);
   }
   return parts;
 }

@@ -186,4 +186,38 @@ TEST(InterLoopRegistration, FallsBackToGlobalRegistrationWhenIcpCannotConverge) 
   EXPECT_LT(test::translationError(result.registration.T_target_source, c.truth), 0.005);
 }
 
+// A can (radius 33 mm, 102 mm tall) seen upright in loop 1: its side and top.
+// Put on its top for loop 2, the top rests on the table at z = 0.
+PointCloud canSideAndTop() {
+  PointCloud can;
+  const double radius = 0.033, height = 0.102;
+  for (int a = 0; a < 360; a += 3)
+    for (int k = 0; k <= 50; ++k) {
+      const double phi = a * M_PI / 180;
+      can.xyz.emplace_back(float(radius * std::cos(phi)), float(radius * std::sin(phi)), float(0.005 + k * 0.00194));
+    }
+  for (double x = -radius; x <= radius; x += 0.003)
+    for (double y = -radius; y <= radius; y += 0.003)
+      if (std::hypot(x, y) < radius) can.xyz.emplace_back(float(x), float(y), float(height));
+  can.rgb.assign(can.xyz.size(), Rgb{200, 30, 30});
+  return can;
+}
+
+TEST(InterLoopLevelling, PutsASupportFaceThatStandsOffTheTableBackOnIt) {
+  const PointCloud model = canSideAndTop();
+  Pose3 T_L_M(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()));  // upside down
+  T_L_M.translation() = Eigen::Vector3d(0.02, -0.01, 0.102);        // the top on the table
+  const Pose3 truth = T_L_M.inverse();                              // T_M_L
+  EXPECT_NEAR(perception::supportHeightAboveTable(model, truth), 0.0, 0.0005);
+
+  Pose3 slid = Pose3::Identity();
+  slid.translation().z() = 0.0065;  // ICP slid it 6.5 mm up along the axis
+  const Pose3 off = (slid * T_L_M).inverse();
+  const double height = perception::supportHeightAboveTable(model, off);
+  EXPECT_NEAR(height, 0.0065, 0.0005);
+  const Pose3 levelled = perception::levelledOnTable(off, height);
+  EXPECT_LT(test::translationError(levelled, truth), 0.0005);
+  EXPECT_LT(test::rotationErrorDeg(levelled, truth), 1e-6);
+}
+
 }  // namespace

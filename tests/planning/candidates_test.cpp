@@ -334,6 +334,46 @@ TEST(CompleteMap, EveryThetaIsZeroAndTheRunStops) {
   EXPECT_NE(decision.reason.find("complete"), std::string::npos) << decision.reason;
 }
 
+// The milk box (128 x 257 x 119 mm) on its +-X side stands 128 mm on a 119 mm
+// wide footprint, ratio 1.08: refused above max_height_ratio 1.0, accepted
+// once the stance just pushed round was taller (ratio 1.2).
+TEST(Pushability, AStanceNoTallerThanTheOnePushedRoundIsAccepted) {
+  for (const char* plugin : {"parallel_jaw", "obb_center", "product"})
+    if (!PluginHost::available(plugin)) GTEST_SKIP() << plugin << " is not in this build";
+  const Eigen::Vector3d lo(-0.064, -0.1285, 0.0), hi(0.064, 0.1285, 0.119);
+  PointCloud model;
+  for (int azimuth = 0; azimuth < 360; azimuth += 45) {
+    const Eigen::Vector3d eye(0.8 * std::cos(azimuth * kDeg), 0.8 * std::sin(azimuth * kDeg), 0.5);
+    const std::vector<Eigen::Vector3f> seen = observeBox(eye, lo, hi);
+    model.xyz.insert(model.xyz.end(), seen.begin(), seen.end());
+  }
+  const Obb obb = planning::computeObb(model);
+  VoxelMap map(obb, {});
+  map.labelOcplane();
+  PluginHost judges(judgesYaml());
+  planning::PlanningScene scene;
+  scene.model_W = &model;
+  scene.obb = obb;
+  scene.map = &map;
+  scene.T_W_camera.translation() = Eigen::Vector3d(0.8, 0, 0.6);
+  const auto pushableOnX = [&](double proven_ratio) {
+    planning::CandidateSettings settings;
+    settings.max_height_ratio = 1.0;
+    settings.proven_height_ratio = proven_ratio;
+    const auto candidates = planning::evaluateCandidates(
+        scene, {&judges.get<GraspEvaluator>(), &judges.get<StabilityChecker>(), &judges.get<TaskScorer>(), nullptr},
+        settings);
+    for (const auto& c : candidates)
+      if (c.factors.task.name() == "+Z+X") return c.factors.pushability;  // lay it on +X
+    throw Error("no candidate +Z+X");
+  };
+  const Feasibility refused = pushableOnX(0.0);
+  EXPECT_FALSE(refused.feasible);
+  EXPECT_NE(refused.reason.find("max_height_ratio"), std::string::npos) << refused.reason;
+  EXPECT_FALSE(pushableOnX(1.05).feasible);
+  EXPECT_TRUE(pushableOnX(1.2).feasible) << pushableOnX(1.2).reason;
+}
+
 // ---------------------------------------------------------------- termination and bad inputs
 
 TEST(Termination, NamesWhichRuleStopped) {

@@ -23,6 +23,7 @@
 
 #include "object_model.hpp"
 #include "objects_image.hpp"
+#include "physics.hpp"
 
 namespace aom::sim {
 namespace {
@@ -869,6 +870,37 @@ TEST(YcbMeshes, LoadWithTexturesCoacdPartsAndTheirKnownExtents) {
     std::sort(size.begin(), size.end());
     std::sort(expected.begin(), expected.end());
     for (std::size_t a = 0; a < 3; ++a) EXPECT_NEAR(size[a], expected[a], 5.0) << name << " axis " << a;
+  }
+}
+
+// The YCB convex parts (18 vertices each) bulge up to 4.7 mm below the cracker
+// box's scanned bottom; on them it rocked 8 deg and toppled when pushed. Fitted
+// to the scan's own vertices, its parts make a bottom that it rests flat on.
+TEST(YcbMeshes, CollisionPartsFollowTheScanSoTheCrackerBoxRestsOnItsBottom) {
+  const fs::path mesh = sharedDataFolder() / "ycb" / "cracker_box" / "textured.obj";
+  if (!fs::exists(mesh)) GTEST_SKIP() << "../shared/data absent: " << mesh << " not found (set AOM_SHARED_DATA)";
+  ObjectModel m = loadMeshObject(mesh.string());
+  float lowest_mesh = 1.0f, lowest_part = 1.0f;
+  for (const auto& p : m.mesh.positions) lowest_mesh = std::min(lowest_mesh, p.z());
+  for (const CollisionPart& part : m.collision) {
+    EXPECT_LE(part.points.size(), 256u) << "a few hundred points at most: MuJoCo 2.2 let hulls of thousands sink";
+    for (const auto& p : part.points) lowest_part = std::min(lowest_part, p.z());
+  }
+  EXPECT_GE(lowest_part, lowest_mesh - 1e-6f) << "no part reaches below the scan";
+  // Dropped 10 deg tilted onto each side of its bottom, it comes to rest on it.
+  for (const double sign : {1.0, -1.0}) {
+    ObjectModel tilted = m;
+    const Eigen::Matrix3f R = Eigen::AngleAxisf(float(sign * 10 * M_PI / 180), Eigen::Vector3f::UnitY()).toRotationMatrix();
+    for (CollisionPart& part : tilted.collision)
+      for (auto& p : part.points) p = R * p;
+    for (auto& p : tilted.mesh.positions) p = R * p;
+    PhysicsConfig config;
+    config.object_mass = 0.411;
+    config.gripper_park.translation() = Eigen::Vector3d(0.15, -0.55, 0.45);
+    Physics physics(config, tilted);
+    physics.advance(4.0);
+    const Eigen::Vector3d up = physics.objectPose().linear() * R.cast<double>() * Eigen::Vector3d::UnitZ();
+    EXPECT_LT(std::acos(std::clamp(up.z(), -1.0, 1.0)) * 180 / M_PI, 2.0) << "dropped tilted " << sign * 10 << " deg";
   }
 }
 

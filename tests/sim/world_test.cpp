@@ -248,7 +248,12 @@ TEST_P(YcbModel, LoadsSettlesAndStandsStill) {
   if (!fs::exists(mesh)) GTEST_SKIP() << "../shared/data absent (" << mesh << "): set AOM_SHARED_DATA to run this test";
   SimHost sim("world: {plugin: mujoco_world, object: 'mesh:" + mesh + "'}\ncamera: {plugin: sim_kinect_v1, noise: none}\n");
   const Pose3 pose = sim.truth().objectPose();
-  EXPECT_GT(pose.translation().z(), 0.0);
+  // On the table, not in it: its lowest point within MuJoCo's soft-contact depth of the top (hulls of
+  // scanned vertices rest 1.0-1.6 mm deep, boxes and cylinders 0.1-0.2 mm).
+  double lowest = 1.0;
+  for (const auto& v : sim.truth().objectMesh().vertices) lowest = std::min(lowest, (pose * v.cast<double>()).z());
+  EXPECT_GT(lowest, -0.0025);
+  EXPECT_LT(lowest, 0.002);
   sim.world().advance(1.0);
   const Pose3 later = sim.truth().objectPose();
   EXPECT_LT((later.translation() - pose.translation()).norm(), 1e-3) << "still moving after settling";
@@ -268,6 +273,93 @@ TEST_P(YcbModel, LoadsSettlesAndStandsStill) {
 
 INSTANTIATE_TEST_SUITE_P(SharedData, YcbModel,
                          ::testing::Values("cracker_box", "sugar_box", "tomato_soup_can", "mustard_bottle"));
+
+/// The object's bounds in its own frame, from the true mesh.
+Eigen::AlignedBox3d meshBounds(const GroundTruth& truth) {
+  Eigen::AlignedBox3d box;
+  for (const auto& v : truth.objectMesh().vertices) box.extend(v.cast<double>());
+  return box;
+}
+
+/// What the push planner does on a box, from ground truth: into the side (of
+/// the object's x and y sides) that faces most against `want`, along its
+/// inward normal, `inset` from the end that turns the object positively, at
+/// `height`.
+PushAction facePush(const GroundTruth& truth, const Eigen::Vector3d& want, double inset, double height) {
+  const Pose3 T = truth.objectPose();
+  const Eigen::AlignedBox3d box = meshBounds(truth);
+  double best = 2.0;
+  PushAction push;
+  for (int axis = 0; axis < 2; ++axis)
+    for (const double sign : {1.0, -1.0}) {
+      Eigen::Vector3d n = sign * T.linear().col(axis);
+      n.z() = 0;
+      n.normalize();
+      if (n.dot(want) >= best) continue;
+      best = n.dot(want);
+      const Eigen::Vector3d centre = T * box.center();
+      const Eigen::Vector3d along(n.y(), -n.x(), 0.0);  // turning positively when pushed at +along
+      const double depth = box.sizes()[axis] / 2, half = box.sizes()[1 - axis] / 2;
+      push.contact_W = centre + n * depth + along * (half - inset);
+      push.contact_W.z() = height;
+      push.direction_W = -n;
+    }
+  push.distance = 0.05;
+  return push;
+}
+
+// The YCB cracker box stands 213 mm tall on its 72 mm side. With the closing
+// axis along the push the palm overhung the pushed face by ~8 cm at ~0.13 m and
+// tipped it at the first push; untilted, the palm still leads the fingers by
+// 1 cm (tipped after a few); and on the 18-vertex YCB convex parts, whose bottom
+// bulges 4.7 mm below the scan, it rocked over within three pushes.
+TEST(SimArm, FacePushesTurnTheTallCrackerBoxWithoutTippingIt) {
+  const std::string mesh = sharedData() + "/ycb/cracker_box/textured.obj";
+  if (!fs::exists(mesh)) GTEST_SKIP() << "../shared/data absent (" << mesh << "): set AOM_SHARED_DATA to run this test";
+  SimHost sim("world: {plugin: mujoco_world, paper_sheets: 0, mass: 0.411, object: 'mesh:" + mesh + "'}\n" + kFreeArm);
+  double total = 0.0;
+  for (int k = 0; k < 12; ++k) {
+    const Pose3 before = sim.truth().objectPose();
+    const Eigen::Vector3d want(k % 2 == 0 ? 1.0 : -1.0, 0.0, 0.0);  // alternate sides: the pushes form a couple
+    const ActionResult result = sim.arm().push(facePush(sim.truth(), want, 0.02, 0.06));
+    ASSERT_TRUE(result.success) << "push " << k + 1 << ": " << result.message;
+    const Pose3 after = sim.truth().objectPose();
+    total += std::remainder(aom::test::yawOf(after) - aom::test::yawOf(before), 2 * M_PI);
+    const double tilt = std::acos(std::clamp(after.linear().col(2).dot(before.linear().col(2)), -1.0, 1.0));
+    ASSERT_LT(tilt, 3.0 * M_PI / 180) << "tilted " << tilt * 180 / M_PI << " deg at push " << k + 1;
+  }
+  std::cout << "cracker box: 12 face pushes turned it " << total * 180 / M_PI << " deg\n";
+  EXPECT_GT(std::abs(total), 45.0 * M_PI / 180);
+}
+
+// Closing the fingers in one step slammed them into a mesh's hull so deep that
+// they came out on the far side: "grasp slipped: nothing between the fingers".
+TEST(SimArm, ChangeSupportGraspsScannedMeshesAndPutsTheRequestedSideDown) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"cracker_box", "+Z+Y"}, {"cracker_box", "+Y+Z"}, {"tomato_soup_can", "+Y+Z"}};
+  for (const auto& [name, task_name] : cases) {
+    const std::string mesh = sharedData() + "/ycb/" + name + "/textured.obj";
+    if (!fs::exists(mesh)) GTEST_SKIP() << "../shared/data absent (" << mesh << "): set AOM_SHARED_DATA to run this test";
+    SimHost sim("world: {plugin: mujoco_world, paper_sheets: 0, object: 'mesh:" + mesh + "'}\n" + kFreeArm);
+    const Pose3 T = sim.truth().objectPose();
+    const Eigen::AlignedBox3d box = meshBounds(sim.truth());
+    Obb obb;
+    obb.T_W_B = T;
+    obb.T_W_B.translation() = T * box.center();
+    obb.extents = box.sizes();
+    if (obb.extents.x() > obb.extents.y()) {  // x the shorter footprint side, as computeObb makes it
+      obb.T_W_B.linear() = T.linear() * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      std::swap(obb.extents.x(), obb.extents.y());
+    }
+    const SupportTask task{*parseObbSide(task_name.substr(0, 2)), *parseObbSide(task_name.substr(2, 2))};
+    const ActionResult result = sim.arm().changeSupport({task, obb});
+    ASSERT_TRUE(result.success) << name << " " << task_name << ": " << result.message;
+    const Eigen::Vector3d down_W =
+        sim.truth().objectPose().linear() * T.linear().transpose() * obb.T_W_B.linear() * sideNormal(task.support);
+    EXPECT_LT(std::acos(std::clamp(-down_W.z(), -1.0, 1.0)), 10.0 * M_PI / 180)
+        << name << " " << task_name << ": " << toString(task.support) << " does not face the table";
+  }
+}
 
 TEST(SimArm, ReportsWhichOfTheSeventeenTasksTheWamReaches) {
   SimHost sim(kWorld + kArm);

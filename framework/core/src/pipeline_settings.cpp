@@ -20,6 +20,12 @@ const ParamSchema& pipelineSchema() {
         .range(0.0, 0.05);
     s.real("inter_loop_min_fitness", 0.6, "", "ICP fitness below which inter-loop registration goes global")
         .range(0.0, 1.0);
+    s.flag("inter_loop_table_contact", true,
+           "after inter-loop registration, put the model's support face on the table if it stands off it (the "
+           "object rests there; ICP leaves the slide along a can's axis free)");
+    s.real("inter_loop_table_tolerance", 0.0015, "m",
+           "... only when the support face stands further than this above or below the table (depth noise)")
+        .range(0.0, 0.05);
     // Planning.
     s.choice("obb_method", "upright", {"upright", "full_3d"}, "OBB of the model: z along the table normal, or CGAL 3-D");
     s.real("map_voxel", 0.003, "m", "voxel of the five-state map").range(0.0005, 0.05);

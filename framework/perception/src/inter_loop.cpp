@@ -1,5 +1,7 @@
 #include "aom/perception/inter_loop.hpp"
 
+#include <algorithm>
+
 #include <Eigen/Eigenvalues>
 #include <pcl/features/fpfh.h>
 #include <pcl/features/normal_3d.h>
@@ -137,6 +139,25 @@ InterLoopResult registerLoop(const PointCloud& loop_model, const PointCloud& mod
     }
   }
   return result;
+}
+
+double supportHeightAboveTable(const PointCloud& model, const Pose3& T_M_L, double band) {
+  if (model.empty()) return 0.0;
+  const Pose3 T_L_M = T_M_L.inverse();
+  std::vector<double> heights;
+  heights.reserve(model.size());
+  for (const auto& p : model.xyz) heights.push_back((T_L_M * p.cast<double>()).z());
+  std::sort(heights.begin(), heights.end());
+  const double lowest = heights[std::size_t(0.005 * double(heights.size() - 1))];
+  const auto end = std::upper_bound(heights.begin(), heights.end(), lowest + band);
+  const auto begin = std::lower_bound(heights.begin(), heights.end(), lowest);
+  return *(begin + (end - begin) / 2);
+}
+
+Pose3 levelledOnTable(const Pose3& T_M_L, double height_above_table) {
+  Pose3 down = Pose3::Identity();
+  down.translation().z() = -height_above_table;  // in the loop frame: T_L_M' = down * T_L_M
+  return (down * T_M_L.inverse()).inverse();
 }
 
 }  // namespace aom::perception

@@ -136,7 +136,7 @@ void put(StateWriter& out, const LoopRecord& r) {
   out.put(r.closure_before_deg), out.put(r.closure_before_mm), out.put(r.closure_after_deg), out.put(r.closure_after_mm);
   out.put(r.turned_deg), out.put(r.pushes);
   put(out, r.T_M_L);
-  out.put(r.inter_loop_global), out.put(r.inter_loop_fitness);
+  out.put(r.inter_loop_global), out.put(r.inter_loop_fitness), out.put(r.inter_loop_levelled_mm);
   put(out, r.obb.T_W_B);
   out.put(r.obb.extents), out.put(r.map_dims), out.put(r.counts);
   putAll(out, r.candidates);
@@ -149,7 +149,7 @@ void get(StateReader& in, LoopRecord& r) {
   in.get(r.closure_before_deg), in.get(r.closure_before_mm), in.get(r.closure_after_deg), in.get(r.closure_after_mm);
   in.get(r.turned_deg), in.get(r.pushes);
   get(in, r.T_M_L);
-  in.get(r.inter_loop_global), in.get(r.inter_loop_fitness);
+  in.get(r.inter_loop_global), in.get(r.inter_loop_fitness), in.get(r.inter_loop_levelled_mm);
   get(in, r.obb.T_W_B);
   in.get(r.obb.extents), in.get(r.map_dims), in.get(r.counts);
   getAll(in, r.candidates);

@@ -334,9 +334,33 @@ class Pipeline::Impl {
     log_.info("loop " + std::to_string(record.loop + 1) + " registered to the model: fitness " +
               fixed(r.registration.fitness, 2) + (r.used_global ? " (global registration fallback)" : "") +
               (r.succeeded ? "" : " - below inter_loop_min_fitness, kept anyway"));
+    levelOnTable(record);
     model_M_ = perception::removeStatisticalOutliers(
         perception::fuseVoxelGrid({model_M_, perception::transformed(partial, record.T_M_L)}, s_.model_voxel));
     ++model_merges_;
+  }
+
+  /// The object rests on the table in every loop: a registered model whose
+  /// support face stands off the table (ICP slid along a direction the
+  /// loops' overlap does not fix) is moved onto it.
+  void levelOnTable(LoopRecord& record) {
+    if (!s_.inter_loop_table_contact) return;
+    const double height = perception::supportHeightAboveTable(model_M_, record.T_M_L);
+    if (std::abs(height) <= s_.inter_loop_table_tolerance) return;
+    record.T_M_L = perception::levelledOnTable(record.T_M_L, height);
+    record.inter_loop_levelled_mm = -height * 1e3;
+    log_.info("loop " + std::to_string(record.loop + 1) + ": the model's support face stood " + fixed(height * 1e3, 1) +
+              " mm " + (height > 0 ? "above" : "below") + " the table after registration; moved onto it " +
+              "(pipeline.inter_loop_table_tolerance " + fixed(s_.inter_loop_table_tolerance * 1e3, 1) + " mm)");
+  }
+
+  /// Height over the narrower footprint side of the OBB as it stands (its
+  /// axis nearest the table normal is the height).
+  static double heightRatio(const Obb& obb) {
+    int up = 0;
+    for (int i = 1; i < 3; ++i)
+      if (std::abs(obb.T_W_B.linear()(2, i)) > std::abs(obb.T_W_B.linear()(2, up))) up = i;
+    return obb.extents[up] / std::min(obb.extents[(up + 1) % 3], obb.extents[(up + 2) % 3]);
   }
 
   /// OBB, voxel map, candidates and the decision to stop. True = stop.
@@ -360,6 +384,7 @@ class Pipeline::Impl {
     planning::CandidateSettings candidates = s_.candidates;
     candidates.expected_push_deg = std::clamp(std::abs(record.turned_deg) / std::max(1, int(record.frames.size()) - 1),
                                               1.0, 90.0);
+    if (std::abs(record.turned_deg) >= s_.loop_degrees) candidates.proven_height_ratio = heightRatio(record.obb);
     record.candidates = planning::evaluateCandidates(
         scene, {p_.grasp, p_.stability, p_.scorer, p_.arm->motionCost()}, candidates);
     outputs_.writeTasks(record.loop, record.candidates);

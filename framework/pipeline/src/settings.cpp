@@ -17,6 +17,8 @@ Settings settingsFrom(const Params& p) {
   s.model_voxel = p.real("model_voxel");
   s.model_smoothing_radius = p.real("model_smoothing_radius");
   s.inter_loop_min_fitness = p.real("inter_loop_min_fitness");
+  s.inter_loop_table_contact = p.flag("inter_loop_table_contact");
+  s.inter_loop_table_tolerance = p.real("inter_loop_table_tolerance");
   s.obb_method = p.text("obb_method");
   s.map.voxel = p.real("map_voxel");
   s.map.margin = p.real("map_margin");

@@ -9,7 +9,7 @@
 
 namespace aom::pipeline::codec {
 
-constexpr std::uint32_t kCheckpointFormat = 1;
+constexpr std::uint32_t kCheckpointFormat = 2;  // 2: LoopRecord::inter_loop_levelled_mm
 
 void put(StateWriter& out, const Pose3& pose);
 void get(StateReader& in, Pose3& pose);

@@ -49,10 +49,14 @@ Feasibility pushability(const Obb& obb, ObbSide support, const CandidateSettings
             "the footprint on " + side + " is " + std::to_string(width) + " m wide; pushing needs at least " +
                 std::to_string(settings.min_push_width) + " m (min_push_width)"};
   const double ratio = obb.extents[axis] / width;
-  if (ratio > settings.max_height_ratio)
+  if (ratio > std::max(settings.max_height_ratio, settings.proven_height_ratio))
     return {false, 0.0,
             "standing on " + side + " it is " + std::to_string(ratio) + " times as tall as its footprint is narrow; "
-                "pushes would tip it over above max_height_ratio = " + std::to_string(settings.max_height_ratio)};
+                "pushes would tip it over above max_height_ratio = " + std::to_string(settings.max_height_ratio) +
+                (settings.proven_height_ratio > 0
+                     ? " (and it is taller than the " + std::to_string(settings.proven_height_ratio) +
+                           " of the stance it was pushed round on)"
+                     : "")};
   return {true, 1.0, ""};
 }
 

@@ -28,4 +28,18 @@ struct InterLoopResult {
 InterLoopResult registerLoop(const PointCloud& loop_model, const PointCloud& model, const Pose3& prior,
                              Registration& icp, const InterLoopOptions& options = {});
 
+/// Where the model's support face stands above the table (z = 0 of the loop
+/// frame) once the model is put into the new loop's frame by `T_M_L`: the
+/// median height of the model's points in the lowest `band` (from the 0.5 %
+/// quantile up, so stray points below do not count). 0 when registration put
+/// the model on the table as the object stands.
+double supportHeightAboveTable(const PointCloud& model, const Pose3& T_M_L, double band = 0.002);
+
+/// `T_M_L` moved along the table normal so that the model's support face
+/// lies on the table (supportHeightAboveTable becomes 0). Why: the object
+/// rests on the table in every loop, but when the loops overlap only on a
+/// round side (a can put on its top), ICP leaves the slide along the axis
+/// free and stopped 6-7 mm off; the table fixes it.
+Pose3 levelledOnTable(const Pose3& T_M_L, double height_above_table);
+
 }  // namespace aom::perception

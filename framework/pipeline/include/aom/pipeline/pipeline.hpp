@@ -44,6 +44,8 @@ struct Settings {
   double model_voxel = 0.002;
   double model_smoothing_radius = 0.006;
   double inter_loop_min_fitness = 0.6;
+  bool inter_loop_table_contact = true;
+  double inter_loop_table_tolerance = 0.0015;
   std::string obb_method = "upright";
   planning::VoxelMapSettings map;
   double expected_push_deg = 15.0;
@@ -95,6 +97,7 @@ struct LoopRecord {
   Pose3 T_M_L = Pose3::Identity();  ///< the loop frame in the model frame (inter-loop registration)
   bool inter_loop_global = false;
   double inter_loop_fitness = 1.0;
+  double inter_loop_levelled_mm = 0.0;  ///< the model's support face moved onto the table by this much
   Obb obb;                           ///< of the model after this loop, table frame now
   Eigen::Vector3i map_dims = Eigen::Vector3i::Zero();
   planning::VoxelCounts counts;

@@ -40,6 +40,11 @@ struct CandidateSettings {
   /// Pushability: height over the narrower footprint side on the new support;
   /// taller stances tip over when pushed round.
   double max_height_ratio = 1.5;
+  /// The height ratio of the stance the object was just pushed round on (0:
+  /// none). A stance no taller than that one is accepted above
+  /// max_height_ratio: this run has shown pushes turn the object at it (the
+  /// mustard bottle stands at 2.9; lying on its edge, 1.6, was refused).
+  double proven_height_ratio = 0.0;
 };
 
 /// Everything the candidates are evaluated from. The real camera's pose

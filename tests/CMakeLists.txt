@@ -41,6 +41,7 @@ endfunction()
 aom_test(aom_unit_tests SOURCES
   unit/diagnostics_test.cpp
   unit/config_tree_test.cpp
+  unit/config_record_test.cpp
   unit/param_check_test.cpp
   unit/sdk_types_test.cpp)
 
@@ -175,12 +176,19 @@ if(TARGET aom_recording AND TARGET aom_replay)
   if(TARGET aom_calibration)
     list(APPEND hardware_test_sources hardware/calibration_test.cpp)
   endif()
+  # Landmark sheets rendered by the sim's own renderer and sensor model (aom_sim_core).
+  if(TARGET aom_calibration AND TARGET aom_sim_core)
+    list(APPEND hardware_test_sources hardware/sheet_calibration_test.cpp)
+  endif()
   if(TARGET aom_depth_sensor_core)
     list(APPEND hardware_test_sources hardware/depth_sensor_test.cpp)
   endif()
   aom_test(aom_hardware_tests DEPENDS aom aom_replay aom_fixtures SOURCES ${hardware_test_sources})
   if(TARGET aom_calibration)
     target_link_libraries(aom_hardware_tests PRIVATE aom_calibration)
+  endif()
+  if(TARGET aom_calibration AND TARGET aom_sim_core)
+    target_link_libraries(aom_hardware_tests PRIVATE aom_sim_core)
   endif()
   if(TARGET aom_depth_sensor_core)
     target_link_libraries(aom_hardware_tests PRIVATE aom_depth_sensor_core)

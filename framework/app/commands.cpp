@@ -147,7 +147,7 @@ int runCommand(const RunRequest& original) {
     ModellingOptions modelling;
     modelling.resume = request.resume.has_value();
     modelling.halt_after_steps = request.halt_after_steps;
-    modelling.record = request.record;
+    modelling.record = request.record || config.record;  // aom run --record or the config's record: true
     const int code = runModelling(config, instances, log, directory.string(), modelling);
     log.info("run folder: " + directory.string());
     return code;

@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
       ->type_name("RUN_DIR");
   bool record = false;
   run->add_flag("--record", record,
-                "keep every frame and arm action in the run folder (TUM RGB-D layout: rgb/, depth/, rgb.txt, "
+                "keep every frame and arm action in the run folder, as the config key record: true does (TUM RGB-D layout: rgb/, depth/, rgb.txt, "
                 "depth.txt, associations.txt, camera.yaml, actions.jsonl; in simulation groundtruth.txt and the mesh)");
   int halt_after_steps = 0;
   run->add_option("--halt-after-steps", halt_after_steps, "test hook: exit with code 75 after the N-th checkpoint")
@@ -82,14 +82,21 @@ int main(int argc, char** argv) {
 #ifdef AOM_HAVE_CALIBRATION
   aom::app::CalibrateOptions calibrate_options;
   auto* calibrate = app.add_subcommand(
-      "calibrate", "the camera's pose in the table frame from a ChArUco board on the table (configs/boards/charuco_board.yaml)");
+      "calibrate", "the camera's pose in the table frame from a ChArUco board on the table (configs/boards/charuco_board.yaml) "
+                   "or from landmark sheets of known size at known places (--sheets configs/boards/landmark_sheets.yaml)");
   calibrate->add_option("config", calibrate_options.config.config, "config file (YAML) with the camera slot");
   calibrate->add_option("--set", calibrate_options.config.overrides, "override a value: INSTANCE.KEY=VALUE (repeatable)")
       ->type_name("KEY=VALUE")
       ->allow_extra_args(false);
   calibrate->add_option("--plugin-path", calibrate_options.config.plugin_paths, "also search this folder (repeatable)")
       ->allow_extra_args(false);
-  calibrate->add_option("--board", calibrate_options.board, "board file (default: the built-in configs/boards/charuco_board.yaml)");
+  auto* board_option =
+      calibrate->add_option("--board", calibrate_options.board, "board file (default: the built-in configs/boards/charuco_board.yaml)");
+  calibrate
+      ->add_option("--sheets", calibrate_options.sheets,
+                   "calibrate from plain sheets of paper lying at known places instead of the board: their layout file "
+                   "(configs/boards/landmark_sheets.yaml)")
+      ->excludes(board_option);
   calibrate->add_option("--out", calibrate_options.out,
                         "camera file to write (default: the camera's pose_file, which the camera plugins read)");
   calibrate->add_option("--frames", calibrate_options.frames, "captures fitted together")->check(CLI::Range(1, 1000));

@@ -108,6 +108,10 @@ std::vector<Decor> makeDecor(const DecorConfig& config, std::mt19937_64& rng) {
     const Eigen::Vector2d centre(x(rng), y(rng));
     if ((centre - config.keep_clear_centre).norm() < config.keep_clear_radius + 0.15) continue;
     if (config.board && (centre - config.board->centre).norm() < board_radius + 0.15) continue;
+    const auto overLandmark = [&](const LandmarkSheet& sheet) {
+      return (centre - sheet.centre).norm() < 0.5 * sheet.size.norm() + 0.15;
+    };
+    if (std::any_of(config.landmark_sheets.begin(), config.landmark_sheets.end(), overLandmark)) continue;
     const double scale = a5(rng) ? 0.7071 : 1.0;
     const double w = 0.105 * scale, l = 0.1485 * scale, angle = yaw(rng);
     const Eigen::Rotation2Dd R(angle);
@@ -121,7 +125,20 @@ std::vector<Decor> makeDecor(const DecorConfig& config, std::mt19937_64& rng) {
     ++placed;
   }
   if (config.board) decor.push_back(makeBoard(*config.board));
+  for (const LandmarkSheet& sheet : config.landmark_sheets) decor.push_back(makeLandmarkSheet(sheet));
   return decor;
+}
+
+Decor makeLandmarkSheet(const LandmarkSheet& sheet) {
+  const Eigen::Rotation2Dd R(sheet.yaw_deg * M_PI / 180.0);
+  const double w = sheet.size.x() / 2, l = sheet.size.y() / 2;
+  const Eigen::Vector2d local[4] = {{-w, -l}, {w, -l}, {w, l}, {-w, l}};
+  std::array<Eigen::Vector3d, 4> corners;
+  for (int i = 0; i < 4; ++i) {
+    const Eigen::Vector2d p = sheet.centre + R * local[i];
+    corners[i] = {p.x(), p.y(), sheet.height};
+  }
+  return {quad(corners, 1, 1), nullptr, {245, 245, 242}};
 }
 
 const std::vector<std::string>& boardDictionaries() {

@@ -34,6 +34,19 @@ Decor makeBoard(const BoardConfig& board);
 /// The dictionary names makeBoard accepts (OpenCV's predefined ones).
 const std::vector<std::string>& boardDictionaries();
 
+/// A plain white sheet lying flat on the table at a known place: a landmark of
+/// known size for `aom calibrate --sheets` (configs/boards/landmark_sheets.yaml
+/// describes them the same way).
+struct LandmarkSheet {
+  Eigen::Vector2d centre{0.0, 0.0};     ///< m, table frame
+  double yaw_deg = 0.0;                 ///< direction of the sheet's size.x() side from +x about +z
+  Eigen::Vector2d size{0.210, 0.297};   ///< m (A4)
+  double height = 0.0001;               ///< its surface above the table top, m (paper thickness)
+};
+
+/// The sheet as an untextured white quad (paper, albedo 245, 245, 242).
+Decor makeLandmarkSheet(const LandmarkSheet& sheet);
+
 struct DecorConfig {
   Eigen::Vector2d table_size{1.2, 0.8};
   double table_height = 0.75;
@@ -41,6 +54,7 @@ struct DecorConfig {
   Eigen::Vector2d keep_clear_centre = Eigen::Vector2d::Zero();  ///< no sheet under the object
   double keep_clear_radius = 0.2;
   std::optional<BoardConfig> board;  ///< a calibration board; no sheet over it either
+  std::vector<LandmarkSheet> landmark_sheets;  ///< sheets at known places; no random sheet over them
 };
 
 std::vector<Decor> makeDecor(const DecorConfig& config, std::mt19937_64& rng);

@@ -235,5 +235,20 @@ TEST_F(RecordReplay, AReplayWithoutARecordingIsRefusedBeforeAnythingRuns) {
   EXPECT_FALSE(fs::exists(folder_->path() / "refused" / "metrics.json"));
 }
 
+/// `record: true` in the config records as --record does (and is kept in the run's config.yaml).
+TEST(RecordKey, RecordTrueInTheConfigWritesTheTumLayout) {
+  TempFolder folder("record_key");
+  const fs::path run = folder.path() / "run";
+  const CommandResult result = runAom("run tests/replay/configs/short_recorded.yaml --out " + run.string());
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  for (const char* file : {"rgb.txt", "depth.txt", "associations.txt", "camera.yaml", "actions.jsonl", "groundtruth.txt"})
+    EXPECT_TRUE(fs::is_regular_file(run / file)) << file;
+  const recording::Reader reader(run.string());
+  EXPECT_GE(reader.frameCount(), metricsOf(run)["frames"].get<std::size_t>());
+  EXPECT_FALSE(fs::is_empty(run / "rgb"));
+  EXPECT_FALSE(fs::is_empty(run / "depth"));
+  EXPECT_NE(readFile(run / "config.yaml").find("\nrecord: true\n"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace aom::test

@@ -194,5 +194,47 @@ TEST(SweepCli, AFolderOfAnotherSweepIsRefused) {
       << result.err;
 }
 
+/// A recording as the objects axis: each cell replays it (configs/replay.yaml
+/// with --set camera.recording=...) with its variant's registration.
+TEST(SweepCli, SweepsTwoVariantsOverOneRecording) {
+  TempFolder folder("sweep_cli_replay");
+  const fs::path recorded = folder.path() / "recorded", out = folder.path() / "out";
+  // tiny.yaml's settings, recorded (about 3 s).
+  const auto recording_run = runAom(
+      "run configs/default.yaml --record --seed 1 --out " + recorded.string() +
+      " --set features.plugin=orb --set camera.width=320 --set camera.height=240 --set camera.fx=262.5"
+      " --set camera.fy=262.5 --set camera.cx=159.5 --set camera.cy=119.5 --set pipeline.max_loops=1"
+      " --set pipeline.loop_degrees=90 --set pipeline.max_pushes_per_loop=4 --set pipeline.map_voxel=0.006"
+      " --set pipeline.model_voxel=0.006 --set pipeline.model_smoothing_radius=0 --set world.timestep=0.004"
+      " --set mesher.plugin=cgal_advancing_front");
+  ASSERT_EQ(recording_run.exit_code, 0) << recording_run.err;
+  ASSERT_TRUE(fs::exists(recorded / "rgb.txt"));
+
+  ::setenv("AOM_SWEEP_TEST_RECORDING", recorded.c_str(), 1);  // inherited by aom sweep and its cells
+  const auto sweep = runAom("sweep tests/sweep/sweeps/replay_tiny.yaml --out " + out.string());
+  ::unsetenv("AOM_SWEEP_TEST_RECORDING");
+  ASSERT_EQ(sweep.exit_code, 0) << sweep.err;
+  const std::vector<std::string> cells{"icp_color_point_to_plane__recorded__s1", "colored_icp__recorded__s1"};
+  for (const auto& id : cells) {
+    const auto cell = record(out, id);
+    ASSERT_TRUE(cell) << id;
+    EXPECT_EQ(cell->status, sweep::CellStatus::Ok) << id;
+    // The cell's command names the recording as written; its resolved config, the folder itself.
+    const std::string command = readFile(out / "cells" / id / "run" / "command.txt");
+    EXPECT_NE(command.find("--set camera.recording=${AOM_SWEEP_TEST_RECORDING}"), std::string::npos) << command;
+    EXPECT_NE(readFile(out / "cells" / id / "run" / "config.yaml").find(recorded.string()), std::string::npos) << id;
+    EXPECT_NE(readFile(out / "cells" / id / "run" / "aom.log").find("replay"), std::string::npos) << id;
+  }
+  const auto rows = readCsv(out / "results.csv");
+  ASSERT_EQ(rows.size(), 3u);
+  const auto column = std::find(rows[0].begin(), rows[0].end(), "frame_rotation_deg_median") - rows[0].begin();
+  ASSERT_LT(std::size_t(column), rows[0].size()) << "results.csv has no frame_rotation_deg_median";
+  for (std::size_t r = 1; r < rows.size(); ++r) {
+    EXPECT_EQ(rows[r][6], "ok") << rows[r][1];
+    EXPECT_FALSE(rows[r][column].empty()) << rows[r][1];  // errors against the recorded ground truth
+    EXPECT_NE(std::find(cells.begin(), cells.end(), rows[r][1]), cells.end()) << rows[r][1];
+  }
+}
+
 }  // namespace
 }  // namespace aom::test

@@ -75,15 +75,19 @@ INSTANTIATE_TEST_SUITE_P(Corpus, BadSweep, ::testing::ValuesIn(yamlFiles(kBad)),
 class ExampleSweep : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ExampleSweep, IsValidWithEveryCellsConfig) {
+  // replay_registration.yaml replays ${AOM_RECORDING}: the recording kept in the tests.
+  ::setenv("AOM_RECORDING", (fs::path(AOM_SOURCE_DIR) / "tests/replay/data/conformance_recording").c_str(), 1);
   EXPECT_EQ(problemsOf("configs/sweeps/" + GetParam()), std::vector<std::string>{});
+  ::unsetenv("AOM_RECORDING");
 }
 
 INSTANTIATE_TEST_SUITE_P(ConfigsSweeps, ExampleSweep, ::testing::ValuesIn(yamlFiles("configs/sweeps")),
                          [](const auto& info) { return fs::path(info.param).stem().string(); });
 
-TEST(SweepFile, TheExamplesAreTheFourOfTheIssue) {
-  EXPECT_EQ(yamlFiles("configs/sweeps"), (std::vector<std::string>{"asift_vs_orb.yaml", "loop_optimizers.yaml",
-                                                                    "registration.yaml", "stability_checks.yaml"}));
+TEST(SweepFile, TheExamplesAreTheFourOfTheIssueAndTheReplayOne) {
+  EXPECT_EQ(yamlFiles("configs/sweeps"),
+            (std::vector<std::string>{"asift_vs_orb.yaml", "loop_optimizers.yaml", "registration.yaml",
+                                      "replay_registration.yaml", "stability_checks.yaml"}));
 }
 
 SweepSpec specOf(const std::string& text, test::TempFolder& folder) {
@@ -135,6 +139,48 @@ time_limit: 1.5m
             (std::vector<std::string>{"run", base, "--seed", "4", "--set", "pipeline.max_loops=1", "--set", "camera.width=320",
                                       "--set", "camera.look_at=[0, 0, 0.1]", "--set", "world.object=soup_can"}));
   EXPECT_EQ(plan.cells[23].index, 23u);
+}
+
+TEST(SweepFile, ARecordingOnTheObjectsAxisSetsTheReplayCamerasRecording) {
+  test::TempFolder folder("sweep_file_recording");
+  for (const char* name : {"lab_milk", "lab_box"}) {
+    fs::create_directories(folder.path() / "recordings" / name);
+    for (const char* file : {"rgb.txt", "depth.txt"}) std::ofstream(folder.path() / "recordings" / name / file) << "# empty\n";
+  }
+  ::setenv("AOM_SWEEP_TEST_RECORDINGS", (folder.path() / "recordings").c_str(), 1);
+  const SweepSpec spec = specOf(R"(
+base: ../base.yaml
+variants: [{label: a}]
+objects:
+  - recording: ${AOM_SWEEP_TEST_RECORDINGS}/lab_milk/
+  - "recording:${AOM_SWEEP_TEST_RECORDINGS}/lab_box"
+  - {label: again, recording: "${AOM_SWEEP_TEST_RECORDINGS}/lab_milk"}
+seeds: [5]
+)", folder);
+  ::unsetenv("AOM_SWEEP_TEST_RECORDINGS");
+  ASSERT_EQ(spec.objects.size(), 3u);
+  EXPECT_EQ(spec.objects[0].label, "lab_milk");  // the folder's name
+  EXPECT_EQ(spec.objects[1].label, "lab_box");
+  EXPECT_EQ(spec.objects[2].label, "again");
+  const SweepPlan plan = planSweep(spec);
+  ASSERT_EQ(plan.cells.size(), 3u);
+  EXPECT_EQ(plan.cells[0].id, "a__lab_milk__s5");
+  // As written: aom run expands ${VAR} itself, as for mesh: objects.
+  EXPECT_EQ(plan.cells[0].arguments.back(), "camera.recording=${AOM_SWEEP_TEST_RECORDINGS}/lab_milk/");
+  EXPECT_EQ(plan.cells[0].arguments[plan.cells[0].arguments.size() - 2], "--set");
+}
+
+TEST(SweepFile, ARecordingWithASimulationConfigPointsToAReplayConfig) {
+  test::TempFolder folder("sweep_file_recording_config");
+  const fs::path path = folder.path() / "s.yaml";
+  std::ofstream(path) << "base: " << AOM_SOURCE_DIR << "/configs/default.yaml\nvariants: [{label: a}]\n"
+                      << "objects:\n  - recording: tests/replay/data/conformance_recording\nseeds: [1]\n";
+  const auto problems = problemsOf(path.string());
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_EQ(problems[0].rfind(path.string() + ":4: camera.recording: unknown key", 0), 0u) << problems[0];
+  const std::string hint = "(as --set camera.recording=tests/replay/data/conformance_recording); a recording is replayed "
+                           "by replay_camera: use a replay config (e.g. base: configs/replay.yaml)";
+  EXPECT_EQ(problems[0].substr(problems[0].size() - hint.size()), hint);
 }
 
 TEST(SweepFile, MapOverridesBecomeYamlValues) {

@@ -18,7 +18,7 @@ namespace aom::core {
 namespace fs = std::filesystem;
 
 const std::vector<std::string>& reservedTopLevelKeys() {
-  static const std::vector<std::string> keys{"extends", "plugin_paths", "seed", "run", "pipeline"};
+  static const std::vector<std::string> keys{"extends", "plugin_paths", "seed", "record", "run", "pipeline"};
   return keys;
 }
 
@@ -88,6 +88,7 @@ class Validator {
       else config_.seed = static_cast<std::uint64_t>(std::get<std::int64_t>(*value));
     }
     if (request_.seed) config_.seed = *request_.seed;
+    readRecord(root);
 
     if (const ConfigNode* run = root.find("run")) readRunSection(*run, *root.keyLocation("run"));
     readPipelineSection(root);
@@ -113,6 +114,21 @@ class Validator {
         }
       }
     }
+  }
+
+  /// `record: true` asks for what `aom run --record` does (either one is enough).
+  void readRecord(const ConfigNode& root) {
+    const ConfigNode* record = root.find("record");
+    if (record == nullptr) return;
+    std::string error;
+    ParamSpec spec;
+    spec.type = ParamType::Bool;
+    const auto value = toParamValue(spec, *record, error);
+    if (!value)
+      problems_.add(record->location(), "record",
+                    error + "; write record: true to keep every frame and arm action in the run folder "
+                            "(as aom run --record), or record: false");
+    else config_.record = std::get<bool>(*value);
   }
 
   void readRunSection(const ConfigNode& run, const Location& at) {
@@ -174,7 +190,7 @@ class Validator {
     for (const char* kind : kAllKinds) candidates.emplace_back(kind);
     problems_.add(key_location, id,
                   "unknown top-level key" + didYouMean(id, candidates) +
-                      " (top-level keys are extends, plugin_paths, seed, run, pipeline, and instances: maps with a 'plugin' key)");
+                      " (top-level keys are extends, plugin_paths, seed, record, run, pipeline, and instances: maps with a 'plugin' key)");
   }
 
   void readInstance(const std::string& id, const Location& key_location, const ConfigNode& node) {
@@ -361,6 +377,7 @@ std::string ResolvedConfig::toYaml() const {
   out << YAML::Comment("resolved from " + source + ": every parameter with its effective value") << YAML::Newline;
   out << YAML::BeginMap;
   out << YAML::Key << "seed" << YAML::Value << seed;
+  out << YAML::Key << "record" << YAML::Value << record;
   out << YAML::Key << "run" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "name" << YAML::Value
       << run_name << YAML::Key << "root" << YAML::Value << run_root << YAML::EndMap;
   out << YAML::Key << "plugin_paths" << YAML::Value << YAML::Flow << YAML::BeginSeq;

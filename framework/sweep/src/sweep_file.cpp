@@ -6,6 +6,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <optional>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -33,7 +34,8 @@ const std::vector<std::string> kTopKeys{"name",   "description", "base",    "set
                                         "object_key", "seeds",   "repeat",  "time_limit", "metrics",  "baseline",
                                         "bootstrap"};
 const std::vector<std::string> kVariantKeys{"label", "config", "set"};
-const std::vector<std::string> kObjectKeys{"label", "object"};
+const std::vector<std::string> kObjectKeys{"label", "object", "recording"};
+const std::string kRecordingPrefix = "recording:";
 const std::vector<std::string> kSeedRangeKeys{"from", "to"};
 const std::vector<std::string> kBootstrapKeys{"samples", "seed"};
 
@@ -253,22 +255,110 @@ class SweepReader {
     }
   }
 
+  static std::string labelText(std::string label) {
+    for (char& c : label)
+      if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '.' && c != '+' && c != '-') c = '_';
+    return label;
+  }
+
   /// mesh:.../cracker_box/textured.obj -> cracker_box (the file's stem when it says more).
   static std::string objectLabel(const std::string& value) {
     if (value.rfind("mesh:", 0) != 0) return value;
     const fs::path path(value.substr(5));
     static const std::set<std::string> generic{"textured", "model", "mesh", "nontextured", "textured_simple"};
-    std::string label = generic.count(path.stem().string()) ? path.parent_path().filename().string() : path.stem().string();
-    for (char& c : label)
-      if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '.' && c != '+' && c != '-') c = '_';
-    return label;
+    return labelText(generic.count(path.stem().string()) ? path.parent_path().filename().string() : path.stem().string());
+  }
+
+  /// runs/recorded/ -> recorded: the folder's own name, after ${VAR} expansion.
+  static std::string recordingLabel(const std::string& expanded) {
+    fs::path path = fs::path(expanded).lexically_normal();
+    if (path.filename().empty()) path = path.parent_path();
+    return labelText(path.filename().string());
+  }
+
+  /// `${VAR}` expanded as aom run will expand it; nullopt (and the problem) when a variable is unset.
+  std::optional<std::string> expanded(const std::string& value, const Location& at, const std::string& key) {
+    ConfigNode node = ConfigNode::scalar(value, at);
+    Problems expansion;
+    core::expandEnvironment(node, expansion, key);
+    for (const auto& p : expansion.items()) problems_.add(p.location, p.key, p.message);
+    if (!expansion.empty()) return std::nullopt;
+    return node.value();
+  }
+
+  /// An entry of the objects axis: NAME, mesh:PATH, recording:PATH or {label, object | recording}.
+  std::optional<ObjectChoice> readObjectEntry(const ConfigNode& item, const std::string& prefix) {
+    ObjectChoice choice{"", "", item.location(), ""};
+    std::optional<std::string> label;
+    if (item.isScalar() && item.value().rfind(kRecordingPrefix, 0) == 0) {
+      choice.recording = item.value().substr(kRecordingPrefix.size());
+      choice.recording.erase(0, choice.recording.find_first_not_of(' '));
+    } else if (item.isScalar()) {
+      choice.value = item.value();
+    } else if (item.isMap()) {
+      checkKeys(item, kObjectKeys, prefix + ".");
+      const ConfigNode* object = scalarAt(item, "object", prefix + ".");
+      const ConfigNode* recording = scalarAt(item, "recording", prefix + ".");
+      if ((object == nullptr) == (recording == nullptr)) {
+        problems_.add(item.location(), prefix + (object ? ".recording" : ".object"),
+                      object ? "give `object` or `recording`, not both: a cell either simulates an object or replays a recording"
+                             : "missing: the value for " + spec_.object_key + " (or `recording: FOLDER` to replay a recording)");
+        return std::nullopt;
+      }
+      if (object) choice.value = object->value();
+      else choice.recording = recording->value();
+      if (const ConfigNode* text = scalarAt(item, "label", prefix + ".")) label = text->value();
+    } else {
+      problems_.add(item.location(), prefix,
+                    "expected an object name, mesh:PATH, recording:PATH or {label, object | recording}; got " + item.describe());
+      return std::nullopt;
+    }
+    if (choice.recording.empty()) {
+      choice.label = label.value_or(objectLabel(choice.value));
+      return choice;
+    }
+    const auto folder = expanded(choice.recording, choice.location, prefix);
+    if (!folder) return std::nullopt;
+    choice.label = label.value_or(recordingLabel(*folder));
+    checkRecordingFolder(*folder, choice.location, prefix);
+    return choice;
+  }
+
+  /// A recording is read by the cell's replay camera only when the cell runs: a
+  /// folder that is not one would fail every cell of it, so it is checked here.
+  void checkRecordingFolder(const std::string& folder, const Location& at, const std::string& key) {
+    const fs::path path(folder);
+    if (folder.empty())
+      problems_.add(at, key, "recording: expected a folder (the run folder of aom run --record)");
+    else if (!fs::is_directory(path))
+      problems_.add(at, key,
+                    "recording folder '" + folder + "' not found (relative paths are from the working folder, as for aom run)");
+    else if (!fs::is_regular_file(path / "associations.txt") &&
+             !(fs::is_regular_file(path / "rgb.txt") && fs::is_regular_file(path / "depth.txt")))
+      problems_.add(at, key,
+                    "folder '" + folder + "' holds no recording: it has neither associations.txt nor rgb.txt and depth.txt "
+                    "(the TUM RGB-D layout); give the folder of a run made with aom run --record or record: true");
+  }
+
+  /// A recording replaces the world, camera and arm (a replay config); a
+  /// generated object or mesh needs the simulated ones: one cell config cannot serve both.
+  void checkRecordingsNotMixed(const ConfigNode& objects) {
+    std::size_t recordings = 0;
+    for (const auto& o : spec_.objects) recordings += !o.recording.empty();
+    if (recordings > 0 && recordings < spec_.objects.size())
+      problems_.add(objects.location(), "objects",
+                    "mixes recordings with generated objects or meshes: a recording is replayed by a replay config "
+                    "(configs/replay.yaml), an object is simulated by another; put them in two sweeps");
   }
 
   void readObjects(const ConfigNode& root) {
     if (const ConfigNode* key = scalarAt(root, "object_key", "")) spec_.object_key = key->value();
     const ConfigNode* objects = root.find("objects");
     if (objects == nullptr) {
-      spec_.objects.push_back({"config", "", {path_, 1}});  // each config's own object
+      ObjectChoice own;  // each config's own object
+      own.label = "config";
+      own.location = {path_, 1};
+      spec_.objects.push_back(std::move(own));
       return;
     }
     if (!objects->isSequence() || objects->items().empty()) {
@@ -280,24 +370,9 @@ class SweepReader {
     for (std::size_t position = 0; position < objects->items().size(); ++position) {
       const ConfigNode& item = objects->items()[position];
       const std::string prefix = "objects[" + std::to_string(position + 1) + "]";
-      ObjectChoice choice{"", "", item.location()};
-      if (item.isScalar()) {
-        choice.value = item.value();
-        choice.label = objectLabel(item.value());
-      } else if (item.isMap()) {
-        checkKeys(item, kObjectKeys, prefix + ".");
-        const ConfigNode* object = scalarAt(item, "object", prefix + ".");
-        if (object == nullptr) {
-          problems_.add(item.location(), prefix + ".object", "missing: the value for " + spec_.object_key);
-          continue;
-        }
-        choice.value = object->value();
-        const ConfigNode* label = scalarAt(item, "label", prefix + ".");
-        choice.label = label ? label->value() : objectLabel(object->value());
-      } else {
-        problems_.add(item.location(), prefix, "expected an object name, mesh:PATH or {label, object}; got " + item.describe());
-        continue;
-      }
+      std::optional<ObjectChoice> entry = readObjectEntry(item, prefix);
+      if (!entry) continue;
+      ObjectChoice& choice = *entry;
       if (!validLabel(choice.label)) {
         problems_.add(item.location(), prefix,
                       "label '" + choice.label + "' names folders and table rows: use letters, digits, _ . + - (give {label: ..., object: ...})");
@@ -313,19 +388,17 @@ class SweepReader {
       checkMeshFile(choice, prefix);
       spec_.objects.push_back(std::move(choice));
     }
+    checkRecordingsNotMixed(*objects);
   }
 
   /// aom run reads mesh:PATH relative to the working folder only when the
   /// world is configured: a missing file would fail every cell of the object.
   void checkMeshFile(const ObjectChoice& choice, const std::string& key) {
     if (choice.value.rfind("mesh:", 0) != 0) return;
-    ConfigNode path = ConfigNode::scalar(choice.value.substr(5), choice.location);
-    Problems expansion;
-    core::expandEnvironment(path, expansion, key);
-    for (const auto& p : expansion.items()) problems_.add(p.location, p.key, p.message);
-    if (expansion.empty() && !fs::is_regular_file(path.value()))
+    const auto path = expanded(choice.value.substr(5), choice.location, key);
+    if (path && !fs::is_regular_file(*path))
       problems_.add(choice.location, key,
-                    "mesh file '" + path.value() + "' not found (relative paths are from the working folder, as for aom run)");
+                    "mesh file '" + *path + "' not found (relative paths are from the working folder, as for aom run)");
   }
 
   void addSeed(const ConfigNode& node, const std::string& key, std::int64_t seed, std::set<std::int64_t>& seen) {
@@ -438,15 +511,17 @@ class SweepReader {
     if (const auto seed = integerAt(*bootstrap, "seed", "bootstrap.", 0)) spec_.bootstrap.seed = std::uint64_t(*seed);
   }
 
-  /// The objects axis sets object_key; a variant setting it too would be silently overridden.
+  /// The objects axis sets object_key (or, for recordings, kRecordingKey); a
+  /// variant setting it too would be silently overridden.
   void checkObjectKeyNotSetByVariants() {
-    if (spec_.objects.size() == 1 && spec_.objects.front().value.empty()) return;
-    const std::string prefix = spec_.object_key + "=";
+    if (spec_.objects.size() == 1 && spec_.objects.front().value.empty() && spec_.objects.front().recording.empty()) return;
+    const bool recordings = !spec_.objects.empty() && !spec_.objects.front().recording.empty();
+    const std::string axis_key = recordings ? kRecordingKey : spec_.object_key;
     for (std::size_t i = 0; i < spec_.variants.size(); ++i)
       for (const auto& o : spec_.variants[i].overrides)
-        if (o.text.rfind(prefix, 0) == 0)
+        if (o.text.rfind(axis_key + "=", 0) == 0)
           problems_.add(o.location, "variants[" + std::to_string(i + 1) + "].set",
-                        spec_.object_key + " is the objects axis; a variant may not set it (remove `objects:` or this override)");
+                        axis_key + " is the objects axis; a variant may not set it (remove `objects:` or this override)");
   }
 
   std::string path_;
@@ -464,6 +539,8 @@ void addMapped(const Problems& found, const std::vector<Override>& overrides, Pr
       if (problem.location.file == "--set " + o.text) {
         mapped.location = o.location;
         mapped.message = problem.message + " (as --set " + o.text + ")";
+        if (o.text.rfind(std::string(kRecordingKey) + "=", 0) == 0)  // the usual cause: a simulation config
+          mapped.message += "; a recording is replayed by replay_camera: use a replay config (e.g. base: configs/replay.yaml)";
       }
     if (reported.insert(mapped.format()).second) problems.add(mapped.location, mapped.key, mapped.message);
   }
@@ -476,7 +553,8 @@ SweepSpec loadSweepFile(const std::string& path, Problems& problems) { return Sw
 std::vector<Override> cellOverrides(const SweepSpec& spec, const Variant& variant, const ObjectChoice& object) {
   std::vector<Override> out = spec.overrides;
   out.insert(out.end(), variant.overrides.begin(), variant.overrides.end());
-  if (!object.value.empty()) out.push_back({spec.object_key + "=" + object.value, object.location});
+  if (!object.recording.empty()) out.push_back({std::string(kRecordingKey) + "=" + object.recording, object.location});
+  else if (!object.value.empty()) out.push_back({spec.object_key + "=" + object.value, object.location});
   return out;
 }
 

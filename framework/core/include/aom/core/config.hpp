@@ -27,6 +27,7 @@ struct InstanceConfig {
 struct ResolvedConfig {
   std::string source;  ///< the config file as named, or "<embedded default.yaml>"
   std::uint64_t seed = 1;
+  bool record = false;                  ///< `record: true`: keep frames and actions, as aom run --record
   std::string run_name;                 ///< run folder prefix (default: the config's stem)
   std::string run_root = "runs";        ///< folder that holds run folders
   std::vector<SearchPath> plugin_paths; ///< as searched, config paths first

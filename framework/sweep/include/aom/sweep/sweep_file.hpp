@@ -31,7 +31,14 @@ struct ObjectChoice {
   std::string label;
   std::string value;  ///< for `object_key`; empty: the config's own object
   core::Location location;
+  /// A recording folder as written (`recording: PATH`), set as `recording_key`
+  /// instead of `object_key`: the cell replays it (a replay config's camera).
+  std::string recording;
 };
+
+/// The key a recording on the objects axis sets: the replay camera holds the
+/// recording, and replay_arm and replay_world reach it through the camera.
+inline const char* const kRecordingKey = "camera.recording";
 
 struct SweepSpec {
   std::string source;  ///< the sweep file as named

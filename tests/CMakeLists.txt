@@ -82,6 +82,7 @@ if(TARGET aom_sim_core)
     sim/kinect_model_test.cpp
     sim/sim_host.cpp
     sim/world_test.cpp
+    sim/mjcf_arm_test.cpp
     sim/resume_state_test.cpp)
   target_link_libraries(aom_sim_tests PRIVATE aom_sim_core)
 endif()

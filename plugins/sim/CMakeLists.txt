@@ -16,6 +16,9 @@ add_library(aom_sim_core STATIC
   wam_kinematics.cpp
   decor.cpp
   physics.cpp
+  mjcf_compose.cpp
+  manipulation_plans.cpp
+  robot_controller.cpp
   renderer.cpp)
 target_include_directories(aom_sim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(aom_sim_core
@@ -32,5 +35,5 @@ endif()
 set_target_properties(aom_sim_core PROPERTIES POSITION_INDEPENDENT_CODE ON
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 
-# The plugins: mujoco_world, sim_kinect_v1, sim_arm.
-aom_add_plugin(aom_sim SOURCES world_plugin.cpp camera_plugin.cpp arm_plugin.cpp LINK_LIBRARIES aom_sim_core)
+# The plugins: mujoco_world, sim_kinect_v1, sim_arm, mjcf_arm.
+aom_add_plugin(aom_sim SOURCES world_plugin.cpp camera_plugin.cpp arm_plugin.cpp mjcf_arm.cpp LINK_LIBRARIES aom_sim_core)

@@ -6,6 +6,7 @@
 #include <aom/arm.hpp>
 #include <aom/world.hpp>
 
+#include "manipulation_plans.hpp"
 #include "sim_world.hpp"
 #include "wam_kinematics.hpp"
 
@@ -14,42 +15,6 @@ namespace aom::sim {
 namespace {
 
 Eigen::Vector3d vector3(const std::vector<double>& v) { return {v[0], v[1], v[2]}; }
-
-/// A gripper pose of a plan, named for messages.
-struct Waypoint {
-  const char* name;
-  Pose3 T_W_G;
-  double speed_scale = 1.0;
-};
-
-/// Gripper orientation with its fingers along `approach` and its closing axis along `closing`.
-Eigen::Matrix3d gripperRotation(const Eigen::Vector3d& approach, const Eigen::Vector3d& closing) {
-  const Eigen::Vector3d z = approach.normalized();
-  const Eigen::Vector3d y = (closing - closing.dot(z) * z).normalized();
-  Eigen::Matrix3d R;
-  R << y.cross(z), y, z;
-  return R;
-}
-
-Pose3 pose(const Eigen::Matrix3d& R, const Eigen::Vector3d& t) {
-  Pose3 p = Pose3::Identity();
-  p.linear() = R;
-  p.translation() = t;
-  return p;
-}
-
-/// The plan of a support change in the table frame, from the estimated OBB.
-struct GraspPlan {
-  std::vector<Waypoint> reach;  ///< to the grasp
-  Pose3 grasp, lifted, rotated, placed, retreat;
-  double open_width = 0.0;
-  double clear_height = 0.0;  ///< free-space moves above this, clear of the object in any pose
-  Eigen::Vector3d support_normal_W;  ///< the side that must face down, before the change
-  std::string problem;               ///< why no plan exists
-};
-
-/// The support side is released this far above the table.
-constexpr double kPlaceGap = 0.004;
 
 class SimArm final : public Arm, private MotionCostModel {
  public:
@@ -158,48 +123,8 @@ class SimArm final : public Arm, private MotionCostModel {
  private:
   // --- support changes -----------------------------------------------------
 
-  /// One grasp-turn-place, or two when one would leave the palm under the
-  /// object (a flip such as +Z+Z): first onto an intermediate side, then,
-  /// grasped again from the new top, onto the requested one.
   std::vector<GraspPlan> supportChangeSteps(const SupportChangeAction& action) const {
-    GraspPlan single = graspPlan(action);
-    if (single.problem.rfind("needs two steps", 0) != 0) return {single};
-    for (int mid = 0; mid < 6; ++mid) {
-      const auto middle = static_cast<ObbSide>(mid);
-      const GraspPlan first = graspPlan({{action.task.approach, middle}, action.obb});
-      if (!first.problem.empty()) continue;
-      SupportChangeAction next{{ObbSide::PosZ, action.task.support}, action.obb};
-      next.obb.T_W_B = settledMotion(first) * action.obb.T_W_B;
-      next.task.approach = sideFacingUp(next.obb);
-      GraspPlan second = graspPlan(next);
-      if (!second.problem.empty()) continue;
-      second.support_normal_W = single.support_normal_W;  // the requested side, before the change
-      return {first, second};
-    }
-    single.problem = "unreachable: no one- or two-step grasp puts " + std::string(toString(action.task.support)) +
-                     " down from " + toString(action.task.approach);
-    return {single};
-  }
-
-  /// Released kPlaceGap above the table, the object drops onto it: the motion
-  /// from before the grasp to where it comes to rest, as far as the OBB tells
-  /// (the prior for registering the next loop stood 4 mm too high without the
-  /// drop; ICP corrects that on a box, but on a flipped can only its round
-  /// side overlaps the last loop and nothing constrains the axis).
-  static Pose3 settledMotion(const GraspPlan& step) {
-    Pose3 drop = Pose3::Identity();
-    drop.translation().z() = -kPlaceGap;
-    return drop * step.placed * step.grasp.inverse();
-  }
-
-  static ObbSide sideFacingUp(const Obb& obb) {
-    ObbSide best = ObbSide::PosZ;
-    double best_z = -2.0;
-    for (int i = 0; i < 6; ++i) {
-      const double z = (obb.T_W_B.linear() * sideNormal(static_cast<ObbSide>(i))).z();
-      if (z > best_z) best_z = z, best = static_cast<ObbSide>(i);
-    }
-    return best;
+    return sim::supportChangeSteps(action, planSettings());
   }
 
   /// Carries out one grasp-turn-place; "" on success, else the named failure.
@@ -251,104 +176,20 @@ class SimArm final : public Arm, private MotionCostModel {
     return plan;
   }
 
-  /// A push: the closed fingers side by side across the push direction (the
-  /// closing axis horizontal and across it), tilted by `tilt` about that
-  /// axis so the tips lead. The leading edge of the tips meets the face at the
-  /// contact point; the palm (wider than the fingers along the push) stays
-  /// behind and above it. With the closing axis along the push, as before, the
-  /// palm overhung the face by ~8 cm at ~0.13 m and pushed (and tipped) any
-  /// object taller than that; untilted, it still leads the fingers by 1 cm.
-  std::vector<Waypoint> pushPlan(const PushAction& a, double tilt) const {
-    const Eigen::Vector3d dir = Eigen::Vector3d(a.direction_W.x(), a.direction_W.y(), 0.0).normalized();
-    const Eigen::Vector3d up_W = Eigen::Vector3d::UnitZ();
-    const Eigen::Vector3d approach = -std::cos(tilt) * up_W + std::sin(tilt) * dir;
-    const Eigen::Matrix3d R = gripperRotation(approach, up_W.cross(dir));
+  std::vector<Waypoint> pushPlan(const PushAction& a, double tilt) const { return pushWaypoints(a, tilt, planSettings()); }
+
+  /// The shared plans' view of the floating gripper and this arm's settings.
+  PlanSettings planSettings() const {
     const GripperConfig& gripper = world_->physics().config().gripper;
-    // Tool frame x points against the push: the tips' leading edge is at -x, their lowest (trailing) edge at +x.
-    const Eigen::Vector3d lead = R * Eigen::Vector3d(-gripper.finger_width / 2, 0, 0);
-    Eigen::Vector3d tool = a.contact_W - lead;
-    tool.z() = std::max(tool.z(), 0.004 + lead.z());  // the trailing edge lies lead.z() below the tool point
-    const Eigen::Vector3d pre = tool - dir * clearance_;
-    const Eigen::Vector3d end = pre + dir * (clearance_ + a.distance);
-    const Eigen::Vector3d back = end - dir * clearance_;
-    const Eigen::Vector3d up(0, 0, safe_height_);
-    return {{"above the push", pose(R, Eigen::Vector3d(pre.x(), pre.y(), 0) + up)},
-            {"before contact", pose(R, pre)},
-            {"push", pose(R, end), push_speed_ / speed_},
-            {"back off", pose(R, back)},
-            {"lift", pose(R, Eigen::Vector3d(back.x(), back.y(), 0) + up)},  // straight up, clear of the face
-            {"park", world_->physics().config().gripper_park}};
-  }
-
-  GraspPlan graspPlan(const SupportChangeAction& action) const {
-    GraspPlan plan;
-    const Obb& obb = action.obb;
-    const Eigen::Matrix3d R_W_B = obb.T_W_B.linear();
-    const Eigen::Vector3d n1_B = sideNormal(action.task.approach), n2_B = sideNormal(action.task.support);
-    const int approach_axis = int(action.task.approach) / 2, support_axis = int(action.task.support) / 2;
-    // The closing axis is horizontal (an OBB x or y axis), across the approach and the support normals.
-    int closing_axis = -1;
-    for (const int axis : {0, 1})
-      if (axis != approach_axis && axis != support_axis &&
-          (closing_axis < 0 || obb.extents[axis] < obb.extents[closing_axis]))
-        closing_axis = axis;
-    const GripperConfig& gripper = world_->physics().config().gripper;
-    if (closing_axis < 0) {
-      plan.problem = "unreachable: no horizontal closing axis for task " + action.task.name();
-      return plan;
-    }
-    if (obb.extents[closing_axis] > gripper.max_opening - 0.01) {
-      plan.problem = "unreachable: the object is " + std::to_string(obb.extents[closing_axis]) +
-                     " m wide across the fingers; the gripper opens to " + std::to_string(gripper.max_opening) + " m";
-      return plan;
-    }
-    const Eigen::Vector3d n1 = R_W_B * n1_B, closing = R_W_B.col(closing_axis);
-    plan.support_normal_W = R_W_B * n2_B;
-    plan.open_width = std::min(gripper.max_opening, obb.extents[closing_axis] + 0.04);
-
-    // Finger tips reach into the object from the approach side, by up to 70 % of the finger.
-    const double half_depth = obb.extents[approach_axis] / 2;
-    const double depth = std::min(0.7 * gripper.finger_length, half_depth);
-    const Eigen::Vector3d g_B = n1_B * (half_depth - depth);
-    Eigen::Vector3d g = obb.T_W_B * g_B;
-    g.z() = std::max(g.z(), gripper.finger_width / 2 + 0.005);
-    const Eigen::Matrix3d R_grasp = gripperRotation(-n1, closing);
-    plan.grasp = pose(R_grasp, g);
-    const Eigen::Vector3d pre = g + n1 * (0.06 + clearance_);
-    // Free-space moves pass 6 cm above the object's top, now and after the change.
-    const double top_now = obb.T_W_B.translation().z() + 0.5 * std::abs((R_W_B * obb.extents).z());
-    plan.clear_height = std::max({safe_height_, top_now + 0.06, obb.extents[support_axis] + 0.06});
-    plan.reach = {{"above the grasp", pose(R_grasp, Eigen::Vector3d(pre.x(), pre.y(), std::max(pre.z(), plan.clear_height)))},
-                  {"before the grasp", pose(R_grasp, pre)},
-                  {"grasp", plan.grasp, push_speed_ / speed_}};
-
-    const double lift = 0.5 * obb.extents.norm() + 0.03;
-    plan.lifted = pose(R_grasp, g + Eigen::Vector3d(0, 0, lift));
-    // Rotate about the closing axis so that the support side faces down.
-    const Eigen::Vector3d axis = closing.normalized();
-    const Eigen::Vector3d from = plan.support_normal_W, to = -Eigen::Vector3d::UnitZ();
-    const double angle = std::atan2(axis.dot(from.cross(to)), from.dot(to));
-    const Eigen::Matrix3d R_rot = Eigen::AngleAxisd(angle, axis).toRotationMatrix();
-    plan.rotated = pose(R_rot * R_grasp, plan.lifted.translation());
-    if (plan.rotated.linear().col(2).z() > 0.3) {
-      plan.problem = "needs two steps: in one the palm would end under the object";
-      return plan;
-    }
-    // After the turn the support face lies this far below the tool point.
-    const double below = obb.extents[support_axis] / 2 - g_B.dot(n2_B);
-    plan.placed = pose(R_rot * R_grasp, Eigen::Vector3d(g.x(), g.y(), below + kPlaceGap));
-    const Eigen::Vector3d back = -(R_rot * R_grasp).col(2);
-    plan.retreat = pose(R_rot * R_grasp, plan.placed.translation() + back * 0.08 + Eigen::Vector3d(0, 0, 0.02));
-    return plan;
-  }
-
-  std::vector<Waypoint> allWaypoints(const GraspPlan& plan) const {
-    std::vector<Waypoint> all = plan.reach;
-    all.push_back({"lift", plan.lifted});
-    all.push_back({"turn", plan.rotated});
-    all.push_back({"place", plan.placed});
-    all.push_back({"retreat", plan.retreat});
-    return all;
+    PlanSettings s;
+    s.max_opening = gripper.max_opening;
+    s.finger_length = gripper.finger_length;
+    s.finger_width = gripper.finger_width;
+    s.clearance = clearance_;
+    s.safe_height = safe_height_;
+    s.slow_scale = push_speed_ / speed_;
+    s.park = world_->physics().config().gripper_park;
+    return s;
   }
 
   // --- reach and cost ------------------------------------------------------
@@ -380,7 +221,7 @@ class SimArm final : public Arm, private MotionCostModel {
   bool reachableAnywhere() const {
     const Eigen::Matrix3d down = gripperRotation(-Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX());
     for (const double z : {0.1, 0.2, 0.3})
-      if (wam_->inverse(pose(down, Eigen::Vector3d(0, 0, z)), WamKinematics::home())) return true;
+      if (wam_->inverse(makePose(down, Eigen::Vector3d(0, 0, z)), WamKinematics::home())) return true;
     return false;
   }
 
@@ -422,7 +263,7 @@ class SimArm final : public Arm, private MotionCostModel {
     Physics& physics = world_->physics();
     const Pose3 now = physics.gripperPose();
     const double z = std::max({height, safe_height_, now.translation().z()});
-    physics.moveGripper(pose(now.linear(), Eigen::Vector3d(now.translation().x(), now.translation().y(), z)), speed_,
+    physics.moveGripper(makePose(now.linear(), Eigen::Vector3d(now.translation().x(), now.translation().y(), z)), speed_,
                         angular_speed_);
     physics.moveGripper(physics.config().gripper_park, speed_, angular_speed_);
   }

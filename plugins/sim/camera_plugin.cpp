@@ -170,6 +170,9 @@ class SimKinectV1 final : public Camera {
     renderer_.setPose(object_handle_, world_->physics().objectPose());
     const auto parts = world_->physics().gripperParts();
     for (std::size_t i = 0; i < parts.size(); ++i) renderer_.setPose(gripper_handles_[i], parts[i].T_W_P);
+    // Parts that left the scene (mjcf_arm replaced the floating gripper) go far below the floor.
+    for (std::size_t i = parts.size(); i < gripper_handles_.size(); ++i)
+      renderer_.setPose(gripper_handles_[i], Pose3(Eigen::Translation3d(0, 0, -1000.0)));
     renderer_.commit();
   }
 

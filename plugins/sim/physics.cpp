@@ -1,5 +1,6 @@
 #include "physics.hpp"
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdio>
 #include <cstring>
@@ -9,6 +10,8 @@
 #include <mujoco/mujoco.h>
 
 #include <aom/errors.hpp>
+
+#include "mjcf_compose.hpp"
 
 namespace aom::sim {
 
@@ -116,7 +119,7 @@ struct Physics::Impl {
   std::string xml;
   mjModel* model = nullptr;
   mjData* data = nullptr;
-  int object_body = -1, gripper_body = -1, mocap_body = -1;
+  int object_body = -1, gripper_body = -1, mocap_body = -1, table_geom = -1, robot_root = -1;
   int finger_left_joint = -1, finger_right_joint = -1;
   int finger_left_actuator = -1, finger_right_actuator = -1;
   std::vector<int> gripper_geoms;
@@ -139,6 +142,9 @@ struct Physics::Impl {
     if (model == nullptr) throw Error(std::string("MuJoCo refused the generated world model: ") + error);
     data = mj_makeData(model);
     object_body = mj_name2id(model, mjOBJ_BODY, "object");
+    table_geom = mj_name2id(model, mjOBJ_GEOM, "table");
+    robot_root = mj_name2id(model, mjOBJ_BODY, "aom_robot_base");
+    if (robot_root >= 0) return;  // no floating gripper
     gripper_body = mj_name2id(model, mjOBJ_BODY, "gripper");
     mocap_body = model->body_mocapid[mj_name2id(model, mjOBJ_BODY, "gripper_target")];
     finger_left_joint = model->jnt_qposadr[mj_name2id(model, mjOBJ_JOINT, "finger_left")];
@@ -149,6 +155,7 @@ struct Physics::Impl {
   }
 
   bool isGripperBody(int body) const {
+    if (robot_root >= 0) return model->body_rootid[body] == robot_root;
     return body == gripper_body || model->body_parentid[body] == gripper_body;
   }
 
@@ -201,9 +208,14 @@ Physics::Physics(const PhysicsConfig& config, const ObjectModel& object) : impl_
 
   std::ostringstream assets, xml;
   const std::string object_geoms = objectGeoms(object, config.object_mass, object_friction, assets);
-  xml << std::setprecision(9) << "<mujoco model=\"aom_world\">\n"
-      << "  <compiler angle=\"radian\"/>\n"
-      << "  <option timestep=\"" << config.timestep << "\" cone=\"elliptic\" impratio=\"10\" noslip_iterations=\"3\">\n"
+  const bool robot = !config.robot.mjcf_path.empty();
+  const RobotMjcf robot_mjcf = robot ? flattenRobotMjcf(config.robot.mjcf_path) : RobotMjcf{};
+  xml << std::setprecision(9) << "<mujoco model=\"aom_world\">\n";
+  // The robot's compiler settings (angle unit, asset folders) rule its part;
+  // the world's own part writes no angles.
+  if (robot) xml << robot_mjcf.sections << "  <size njmax=\"3000\" nconmax=\"800\"/>\n";
+  else xml << "  <compiler angle=\"radian\"/>\n";
+  xml << "  <option timestep=\"" << config.timestep << "\" cone=\"elliptic\" impratio=\"10\" noslip_iterations=\"3\">\n"
       << "    <flag multiccd=\"enable\"/>\n  </option>\n"
       << "  <asset>\n" << assets.str() << "  </asset>\n"
       << "  <worldbody>\n"
@@ -211,18 +223,29 @@ Physics::Physics(const PhysicsConfig& config, const ObjectModel& object) : impl_
       << " 0.02\" pos=\"0 0 -0.02\" friction=\"" << table_friction << " 0.005 0.0001\"/>\n"
       << "    <body name=\"object\" pos=\"" << vec(start.translation()) << "\" quat=\"" << quat(start.linear()) << "\">\n"
       << "      <freejoint name=\"object_free\"/>\n"
-      << object_geoms << "    </body>\n"
-      << "    <body name=\"gripper_target\" mocap=\"true\" pos=\"" << vec(config.gripper_park.translation())
-      << "\" quat=\"" << quat(config.gripper_park.linear()) << "\"/>\n"
-      << gripperBody(config.gripper, config.gripper_park) << "  </worldbody>\n"
-      << "  <contact><exclude body1=\"finger_left\" body2=\"finger_right\"/></contact>\n"
-      << "  <equality><weld body1=\"gripper_target\" body2=\"gripper\" solref=\"0.01 1\"/></equality>\n"
-      << "  <actuator>\n";
-  for (const char* finger : {"finger_left", "finger_right"})
-    xml << "    <position name=\"" << finger << "\" joint=\"" << finger << "\" kp=\"800\" ctrllimited=\"true\" ctrlrange=\"0 "
-        << config.gripper.max_opening / 2 << "\" forcelimited=\"true\" forcerange=\"" << -config.gripper.force_limit << ' '
-        << config.gripper.force_limit << "\"/>\n";
-  xml << "  </actuator>\n</mujoco>\n";
+      << object_geoms << "    </body>\n";
+  if (robot) {
+    xml << "    <body name=\"aom_robot_base\" pos=\"" << vec(config.robot.T_W_base.translation()) << "\" quat=\""
+        << quat(config.robot.T_W_base.linear()) << "\">\n" << robot_mjcf.bodies << "    </body>\n  </worldbody>\n";
+    std::vector<std::string> unactuated;
+    for (const auto& joint : config.robot.actuated_joints)
+      if (std::find(robot_mjcf.actuated_joints.begin(), robot_mjcf.actuated_joints.end(), joint) ==
+          robot_mjcf.actuated_joints.end())
+        unactuated.push_back(joint);
+    xml << positionActuators(unactuated, config.robot.actuator_kp) << "</mujoco>\n";
+  } else {
+    xml << "    <body name=\"gripper_target\" mocap=\"true\" pos=\"" << vec(config.gripper_park.translation())
+        << "\" quat=\"" << quat(config.gripper_park.linear()) << "\"/>\n"
+        << gripperBody(config.gripper, config.gripper_park) << "  </worldbody>\n"
+        << "  <contact><exclude body1=\"finger_left\" body2=\"finger_right\"/></contact>\n"
+        << "  <equality><weld body1=\"gripper_target\" body2=\"gripper\" solref=\"0.01 1\"/></equality>\n"
+        << "  <actuator>\n";
+    for (const char* finger : {"finger_left", "finger_right"})
+      xml << "    <position name=\"" << finger << "\" joint=\"" << finger << "\" kp=\"800\" ctrllimited=\"true\" ctrlrange=\"0 "
+          << config.gripper.max_opening / 2 << "\" forcelimited=\"true\" forcerange=\"" << -config.gripper.force_limit << ' '
+          << config.gripper.force_limit << "\"/>\n";
+    xml << "  </actuator>\n</mujoco>\n";
+  }
   impl_->xml = xml.str();
   impl_->load();
   mj_forward(impl_->model, impl_->data);
@@ -282,14 +305,27 @@ double Physics::objectSpeed() const {
   return v.head<3>().norm() + 0.1 * v.tail<3>().norm();
 }
 
-Pose3 Physics::gripperPose() const { return impl_->bodyPose(impl_->gripper_body); }
+namespace {
+void requireGripper(const Physics& physics, const char* what) {
+  if (physics.hasRobot())
+    throw Error(std::string("Physics::") + what + ": this world has a robot instead of the floating gripper; drive it "
+                                                  "through the robot controller");
+}
+}  // namespace
+
+Pose3 Physics::gripperPose() const {
+  requireGripper(*this, "gripperPose");
+  return impl_->bodyPose(impl_->gripper_body);
+}
 
 double Physics::fingerOpening() const {
+  requireGripper(*this, "fingerOpening");
   return impl_->data->qpos[impl_->finger_left_joint] + impl_->data->qpos[impl_->finger_right_joint];
 }
 
 std::vector<GripperPart> Physics::gripperParts() const {
   std::vector<GripperPart> parts;
+  if (hasRobot()) return parts;  // the camera does not draw the robot (see docs/architecture.md)
   for (const int geom : impl_->gripper_geoms) {
     GripperPart part;
     Eigen::Matrix3d R;
@@ -304,6 +340,7 @@ std::vector<GripperPart> Physics::gripperParts() const {
 }
 
 MotionReport Physics::moveGripper(const Pose3& target, double speed, double angular_speed) {
+  requireGripper(*this, "moveGripper");
   MotionReport report;
   const Pose3 start = impl_->mocap();
   const double distance = (target.translation() - start.translation()).norm();
@@ -324,6 +361,7 @@ MotionReport Physics::moveGripper(const Pose3& target, double speed, double angu
 }
 
 MotionReport Physics::setOpening(double opening, double seconds) {
+  requireGripper(*this, "setOpening");
   MotionReport report;
   const double half = std::clamp(opening / 2.0, 0.0, config_.gripper.max_opening / 2.0);
   impl_->data->ctrl[impl_->finger_left_actuator] = half;
@@ -333,6 +371,7 @@ MotionReport Physics::setOpening(double opening, double seconds) {
 }
 
 void Physics::parkGripper() {
+  requireGripper(*this, "parkGripper");
   impl_->setMocap(config_.gripper_park);
   const int free_adr = impl_->model->jnt_qposadr[impl_->model->body_jntadr[impl_->gripper_body]];
   const Eigen::Quaterniond q(config_.gripper_park.linear());
@@ -345,5 +384,11 @@ void Physics::parkGripper() {
 }
 
 std::string Physics::modelXml() const { return impl_->xml; }
+
+void Physics::step(MotionReport& report) { impl_->step(report); }
+const mjModel* Physics::mujocoModel() const { return impl_->model; }
+mjData* Physics::mujocoData() { return impl_->data; }
+int Physics::tableGeom() const { return impl_->table_geom; }
+int Physics::robotRootBody() const { return impl_->robot_root; }
 
 }  // namespace aom::sim

@@ -1,8 +1,10 @@
 #pragma once
 // The MuJoCo side of the simulated world: a table, the object as a free body
-// with convex collision parts, and a floating parallel-jaw gripper driven
-// through a mocap weld, so that it moves the object only through contacts.
-// MuJoCo stays inside physics.cpp.
+// with convex collision parts, and either a floating parallel-jaw gripper
+// driven through a mocap weld, so that it moves the object only through
+// contacts, or a robot arm composed in from its MJCF file (mjcf_arm).
+// MuJoCo's headers stay inside the .cpp files; the raw model and data are
+// reached through forward declarations by this library's robot controller.
 #include <memory>
 #include <random>
 #include <string>
@@ -11,6 +13,9 @@
 #include <aom/state.hpp>
 
 #include "object_model.hpp"
+
+struct mjModel_;
+struct mjData_;
 
 namespace aom::sim {
 
@@ -21,6 +26,15 @@ struct GripperConfig {
   double finger_thickness = 0.012;
   double force_limit = 40.0;     ///< newtons per finger
   double friction = 1.0;         ///< rubber pads
+};
+
+/// A robot arm from an MJCF file, in the world instead of the floating gripper.
+struct RobotConfig {
+  std::string mjcf_path;               ///< empty: the floating gripper
+  Pose3 T_W_base = Pose3::Identity();  ///< the model's world frame in the table frame
+  /// Joints that get a position actuator (gain `actuator_kp`) when the model has none for them.
+  std::vector<std::string> actuated_joints;
+  double actuator_kp = 2000.0;
 };
 
 struct PhysicsConfig {
@@ -35,6 +49,7 @@ struct PhysicsConfig {
   std::uint64_t seed = 0;
   GripperConfig gripper;
   Pose3 gripper_park = Pose3::Identity();  ///< where the gripper waits, out of the way
+  RobotConfig robot;
 };
 
 /// Pose and box half extents of one gripper geom, for rendering.
@@ -44,7 +59,7 @@ struct GripperPart {
 };
 
 struct MotionReport {
-  bool touched_object = false;  ///< the gripper touched the object during the motion
+  bool touched_object = false;  ///< the gripper (or robot) touched the object during the motion
   bool unstable = false;        ///< MuJoCo flagged the simulation as diverging
 };
 
@@ -62,6 +77,7 @@ class Physics {
 
   Pose3 objectPose() const;          ///< T_W_O
   double objectSpeed() const;        ///< linear speed plus 0.1 m/rad times angular speed
+  // The floating gripper; with a robot these throw, and gripperParts() is empty.
   Pose3 gripperPose() const;         ///< tool point between the finger tips, z along the fingers
   double fingerOpening() const;      ///< metres between the pads
   std::vector<GripperPart> gripperParts() const;
@@ -80,6 +96,15 @@ class Physics {
   /// on gives bit-identical results.
   void saveState(StateWriter& out) const;
   void restoreState(StateReader& in);
+
+  bool hasRobot() const { return !config_.robot.mjcf_path.empty(); }
+  /// One physics step, noting contacts between the object and the gripper or robot.
+  void step(MotionReport& report);
+  /// The raw MuJoCo model and data, for this library's robot controller (robot_arm.cpp).
+  const mjModel_* mujocoModel() const;
+  mjData_* mujocoData();
+  int tableGeom() const;      ///< geom id of the table top
+  int robotRootBody() const;  ///< body id under which the robot hangs; -1 without one
 
   const PhysicsConfig& config() const { return config_; }
   std::string modelXml() const;  ///< the generated MJCF, for debugging

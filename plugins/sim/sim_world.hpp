@@ -2,6 +2,7 @@
 // What the simulated devices of this library (sim_kinect_v1, sim_arm) reach
 // inside mujoco_world. Library-internal: the SDK's World interface does not
 // carry it, and the host never hands a world to pipeline plugins.
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -24,6 +25,10 @@ class SimWorld {
   virtual const ObjectModel& object() const = 0;
   virtual std::shared_ptr<const Texture> objectTexture() const = 0;
   virtual const std::vector<Decor>& decor() const = 0;
+  /// Rebuilds the physics with `robot` in place of the floating gripper
+  /// (mjcf_arm, while it is configured, before any action), runs `prepare`
+  /// on it (the arm's home pose) and settles the object again. Once per world.
+  virtual void attachRobot(const RobotConfig& robot, const std::function<void(Physics&)>& prepare) = 0;
 };
 
 /// The SimWorld behind a world instance, or a ConfigError naming `key`.

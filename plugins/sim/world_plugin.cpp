@@ -74,6 +74,21 @@ class MujocoWorld final : public World, public SimWorld {
   std::shared_ptr<const Texture> objectTexture() const override { return texture_; }
   const std::vector<Decor>& decor() const override { return decor_; }
 
+  void attachRobot(const RobotConfig& robot, const std::function<void(Physics&)>& prepare) override {
+    if (physics_->hasRobot())
+      throw ConfigError("world", "this mujoco_world already has a robot; give each mjcf_arm its own world");
+    PhysicsConfig config = physics_->config();
+    config.robot = robot;
+    // The truth refers to the physics: replace both together.
+    auto physics = std::make_unique<Physics>(config, object_);
+    prepare(*physics);
+    physics->settle(settle_seconds_);
+    physics_ = std::move(physics);
+    truth_ = std::make_unique<ObjectTruth>(*physics_, object_);
+    log().info("robot " + robot.mjcf_path + " composed into the world; object settled again after " +
+               std::to_string(physics_->time()) + " s");
+  }
+
  protected:
   void onConfigure(const Params& params, Context& context) override {
     object_ = loadObject(params.text("object"));
@@ -109,7 +124,8 @@ class MujocoWorld final : public World, public SimWorld {
     decor.keep_clear_radius = 0.5 * object_.bounds().sizes().head<2>().norm();
     if (params.flag("calibration_board")) decor.board = readBoard(params, decor);
     decor_ = makeDecor(decor, rng);
-    physics_->settle(params.real("settle_seconds"));
+    settle_seconds_ = params.real("settle_seconds");
+    physics_->settle(settle_seconds_);
     log().info("object '" + object_.name + "' (" + object_.source + ") settled after " +
                std::to_string(physics_->time()) + " s of simulated time");
   }
@@ -189,6 +205,7 @@ class MujocoWorld final : public World, public SimWorld {
   std::unique_ptr<Physics> physics_;
   std::unique_ptr<ObjectTruth> truth_;
   std::vector<Decor> decor_;
+  double settle_seconds_ = 2.0;
 };
 
 }  // namespace

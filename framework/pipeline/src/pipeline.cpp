@@ -223,7 +223,7 @@ class Pipeline::Impl {
       }
       p.failed = 0;
       const Pose3 motion_W = reg.T_target_source.inverse();
-      p.history = {plan.action, motion_W, yawDeg(motion_W) * kDeg};
+      p.history = {plan.action, motion_W, yawDeg(motion_W) * kDeg, {}};  // a push that worked: no failure
       FrameRecord frame = frameOf(current, loop, int(record.frames.size()));
       frame.T_L_odometry = record.frames.back().T_L_odometry * reg.T_target_source;
       frame.fitness = reg.fitness;

@@ -66,6 +66,10 @@ class MujocoWorld final : public World, public SimWorld {
             "board centre x, y on the table and the direction of its x axis (squares along x) from +x")
         .elements(3);
     s.real("board_height", 0.0002, "m", "the board's printed surface above the table top").range(0.0, 0.05);
+    // White sheets of known size at known places, for `aom calibrate --sheets` (configs/boards/landmark_sheets.yaml).
+    s.reals("landmark_sheets", {}, "m, m, deg, m, m",
+            "white sheets on the table, five numbers each: centre x, y, yaw of the first side from +x, its "
+            "length, the other side's length (A4 first side 0.21, other 0.297)");
     return s;
   }
 
@@ -123,6 +127,7 @@ class MujocoWorld final : public World, public SimWorld {
     decor.keep_clear_centre = {start[0], start[1]};
     decor.keep_clear_radius = 0.5 * object_.bounds().sizes().head<2>().norm();
     if (params.flag("calibration_board")) decor.board = readBoard(params, decor);
+    decor.landmark_sheets = readLandmarkSheets(params.reals("landmark_sheets"), decor);
     decor_ = makeDecor(decor, rng);
     settle_seconds_ = params.real("settle_seconds");
     physics_->settle(settle_seconds_);
@@ -137,6 +142,31 @@ class MujocoWorld final : public World, public SimWorld {
   void onRestoreState(StateReader& in) override { physics_->restoreState(in); }
 
  private:
+  /// `landmark_sheets` as sheets, checked: five numbers each, sides in (0, 1] m, centres on the table.
+  static std::vector<LandmarkSheet> readLandmarkSheets(const std::vector<double>& values, const DecorConfig& decor) {
+    if (values.size() % 5 != 0)
+      throw ConfigError("landmark_sheets", std::to_string(values.size()) + " numbers are not five per sheet; give x, y, " +
+                                               "yaw_deg, first side, other side for each sheet, e.g. [0.3, 0.2, 10, "
+                                               "0.21, 0.297]");
+    std::vector<LandmarkSheet> sheets;
+    for (std::size_t i = 0; i < values.size(); i += 5) {
+      LandmarkSheet sheet;
+      sheet.centre = {values[i], values[i + 1]};
+      sheet.yaw_deg = values[i + 2];
+      sheet.size = {values[i + 3], values[i + 4]};
+      const std::string which = "sheet " + std::to_string(i / 5 + 1);
+      if (!(sheet.size.array() > 0.0).all() || !(sheet.size.array() <= 1.0).all())
+        throw ConfigError("landmark_sheets", which + " has sides " + std::to_string(sheet.size.x()) + " x " +
+                                                 std::to_string(sheet.size.y()) + " m; each side must lie in (0, 1] m");
+      if (std::abs(sheet.centre.x()) > decor.table_size.x() / 2 || std::abs(sheet.centre.y()) > decor.table_size.y() / 2)
+        throw ConfigError("landmark_sheets", which + " is centred at (" + std::to_string(sheet.centre.x()) + ", " +
+                                                 std::to_string(sheet.centre.y()) +
+                                                 ") m, off the table; put its centre on the table top");
+      sheets.push_back(sheet);
+    }
+    return sheets;
+  }
+
   /// The board's parameters, checked: marker inside its square, board on the table, not under the object.
   BoardConfig readBoard(const Params& params, const DecorConfig& decor) const {
     BoardConfig board;

@@ -237,19 +237,8 @@ class SimArm final : public Arm, private MotionCostModel {
     log().debug(line.str());
   }
 
-  std::string onTableProblem() const {
-    const Pose3 T = world_->physics().objectPose();
-    const Eigen::Vector2d half = world_->physics().config().table_size / 2;
-    if (std::abs(T.translation().x()) > half.x() || std::abs(T.translation().y()) > half.y() || T.translation().z() < -0.02)
-      return "object left the table";
-    return "";
-  }
-
-  std::string objectProblem() const {
-    if (std::string problem = onTableProblem(); !problem.empty()) return problem;
-    if (world_->physics().objectSpeed() > 0.05) return "object fell or tipped: still moving after the push";
-    return "";
-  }
+  std::string onTableProblem() const { return objectOffTableProblem(world_->physics()); }
+  std::string objectProblem() const { return sim::objectProblem(world_->physics()); }
 
   ActionResult failure(const std::string& reason) {
     park(0.6);

@@ -1,5 +1,7 @@
 #include "manipulation_plans.hpp"
 
+#include "physics.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -155,6 +157,20 @@ ObbSide sideFacingUp(const Obb& obb) {
     if (z > best_z) best_z = z, best = static_cast<ObbSide>(i);
   }
   return best;
+}
+
+std::string objectOffTableProblem(const Physics& physics) {
+  const Pose3 T = physics.objectPose();
+  const Eigen::Vector2d half = physics.config().table_size / 2;
+  if (std::abs(T.translation().x()) > half.x() || std::abs(T.translation().y()) > half.y() || T.translation().z() < -0.02)
+    return "object left the table";
+  return "";
+}
+
+std::string objectProblem(const Physics& physics) {
+  if (std::string problem = objectOffTableProblem(physics); !problem.empty()) return problem;
+  if (physics.objectSpeed() > 0.05) return "object fell or tipped: still moving after the push";
+  return "";
 }
 
 }  // namespace aom::sim

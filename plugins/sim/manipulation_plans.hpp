@@ -66,4 +66,10 @@ Pose3 settledMotion(const GraspPlan& step);
 
 ObbSide sideFacingUp(const Obb& obb);
 
+class Physics;
+/// Why the object's state ends an action as failed ("" when it does not):
+/// off the table, or still moving after the gripper let go (fell or tipped).
+std::string objectOffTableProblem(const Physics& physics);
+std::string objectProblem(const Physics& physics);
+
 }  // namespace aom::sim

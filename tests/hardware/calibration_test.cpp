@@ -10,34 +10,12 @@
 #include "aom/calibration/charuco.hpp"
 #include "aom/recording/recording.hpp"
 #include "plugin_host.hpp"
+#include "sim_camera_pose.hpp"
 #include "test_support.hpp"
 
 namespace aom::test {
 namespace {
 namespace fs = std::filesystem;
-
-template <class F>
-std::string errorOf(F&& body) {
-  try {
-    body();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
-
-/// The simulated camera's pose (sim_kinect_v1's look-at rule): the truth.
-Pose3 simCameraPose(double distance, double elevation_deg, double azimuth_deg) {
-  const Eigen::Vector3d target(0, 0, 0.06);
-  const double e = elevation_deg * M_PI / 180, a = azimuth_deg * M_PI / 180;
-  const Eigen::Vector3d eye = target + distance * Eigen::Vector3d(std::cos(e) * std::cos(a), std::cos(e) * std::sin(a), std::sin(e));
-  const Eigen::Vector3d forward = (target - eye).normalized();
-  const Eigen::Vector3d right = forward.cross(Eigen::Vector3d::UnitZ()).normalized();
-  Pose3 pose = Pose3::Identity();
-  pose.linear() << right, forward.cross(right), forward;
-  pose.translation() = eye;
-  return pose;
-}
 
 struct PoseError {
   double mm, deg;
@@ -119,6 +97,36 @@ TEST(Calibration, TheSimulatedCameraIsFoundWithin2MmAnd03DegreesOfTheTruth) {
     EXPECT_EQ(file.intrinsics->width, 640);
     EXPECT_NE(file.source.find("aom calibrate"), std::string::npos);
   }
+}
+
+// The sheets laid by mujoco_world itself (landmark_sheets), found by the
+// sheet method: the whole path a lab without a printed board takes.
+TEST(Calibration, TheSimulatedWorldsLandmarkSheetsGiveTheCameraWithin2MmAnd03Degrees) {
+  TempFolder folder("calibrate_sim_sheets");
+  struct Placement {
+    double distance, elevation, azimuth;
+  };
+  for (const Placement& p : {Placement{0.8, 35, 180}, Placement{0.95, 45, 165}}) {
+    std::ostringstream settings;
+    settings << "tests/hardware/configs/calibrate_sim_sheets.yaml --sheets configs/boards/landmark_sheets.yaml"
+             << " --set camera.distance=" << p.distance << " --set camera.elevation_deg=" << p.elevation
+             << " --set camera.azimuth_deg=" << p.azimuth;
+    std::string log;
+    const fs::path out = folder.path() / ("camera_" + std::to_string(int(p.azimuth)) + ".yaml");
+    const Pose3 found = calibrate(settings.str(), out, &log);
+    const PoseError error = errorBetween(simCameraPose(p.distance, p.elevation, p.azimuth), found);
+    std::cout << "sheets, camera at " << p.distance << " m, " << p.elevation << " deg up, azimuth " << p.azimuth
+              << " deg: recovered within " << error.mm << " mm and " << error.deg << " deg\n";
+    EXPECT_LT(error.mm, 2.0) << log;
+    EXPECT_LT(error.deg, 0.3) << log;
+  }
+}
+
+TEST(Calibration, LandmarkSheetsThatAreNotFivePerSheetAreANamedError) {
+  const std::string message =
+      errorOf([] { PluginHost("world: {plugin: mujoco_world, landmark_sheets: [0.1, 0.2, 0, 0.21]}\n"); });
+  EXPECT_NE(message.find("landmark_sheets"), std::string::npos) << message;
+  EXPECT_NE(message.find("five per sheet"), std::string::npos) << message;
 }
 
 TEST(Calibration, WritesThePoseFileTheCameraReadsAndTheCameraThenUsesIt) {

@@ -17,16 +17,6 @@ namespace {
 namespace fs = std::filesystem;
 using namespace aom::sensors;
 
-template <class F>
-std::string errorOf(F&& body) {
-  try {
-    body();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
-
 TEST(DepthUnits, KinectDisparityFollowsBurrusFitAndNoReturnIsNaN) {
   // 1 / z is linear in the raw value: 3.3309495161 - 0.0030711016 raw.
   for (const std::uint16_t raw : {0, 300, 600, 800, 1000, 1050}) {

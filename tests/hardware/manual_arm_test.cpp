@@ -27,16 +27,6 @@ namespace {
 namespace fs = std::filesystem;
 using manual::Answer;
 
-template <class F>
-std::string errorOf(F&& body) {
-  try {
-    body();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
-
 TEST(ManualArmWords, AnswersAreOkSkipOrFailedWithAReason) {
   EXPECT_EQ(manual::parseAnswer("ok").kind, Answer::Kind::Ok);
   EXPECT_EQ(manual::parseAnswer("  Done\r").kind, Answer::Kind::Ok);

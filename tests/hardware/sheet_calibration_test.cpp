@@ -13,6 +13,7 @@
 #include "decor.hpp"
 #include "kinect_model.hpp"
 #include "renderer.hpp"
+#include "sim_camera_pose.hpp"
 #include "test_support.hpp"
 
 namespace aom::test {
@@ -20,29 +21,6 @@ namespace {
 namespace fs = std::filesystem;
 
 const std::string kLayout = "configs/boards/landmark_sheets.yaml";
-
-template <class F>
-std::string errorOf(F&& body) {
-  try {
-    body();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
-
-/// sim_kinect_v1's look-at rule: the camera `distance` from (0, 0, 0.06), `elevation_deg` up, from `azimuth_deg`.
-Pose3 cameraPose(double distance, double elevation_deg, double azimuth_deg) {
-  const Eigen::Vector3d target(0, 0, 0.06);
-  const double e = elevation_deg * M_PI / 180, a = azimuth_deg * M_PI / 180;
-  const Eigen::Vector3d eye = target + distance * Eigen::Vector3d(std::cos(e) * std::cos(a), std::cos(e) * std::sin(a), std::sin(e));
-  const Eigen::Vector3d forward = (target - eye).normalized();
-  const Eigen::Vector3d right = forward.cross(Eigen::Vector3d::UnitZ()).normalized();
-  Pose3 pose = Pose3::Identity();
-  pose.linear() << right, forward.cross(right), forward;
-  pose.translation() = eye;
-  return pose;
-}
 
 std::vector<sim::LandmarkSheet> simSheets(const calibration::SheetLayout& layout) {
   std::vector<sim::LandmarkSheet> sheets;
@@ -128,7 +106,7 @@ PoseError errorBetween(const Pose3& a, const Pose3& b) {
 /// The frames as a recording whose camera.yaml holds a wrong pose, so that
 /// `aom calibrate` through replay_camera cannot pass the truth on.
 fs::path recordFrames(std::vector<RgbdFrame> frames, const fs::path& folder) {
-  for (auto& frame : frames) frame.T_W_C = cameraPose(1.0, 60, 90);
+  for (auto& frame : frames) frame.T_W_C = simCameraPose(1.0, 60, 90);
   recording::Writer writer(folder.string(), "rendered landmark sheets");
   for (const auto& frame : frames) writer.addFrame(frame, nullptr);
   return folder;
@@ -171,7 +149,7 @@ TEST(SheetCalibration, TheCameraIsFoundWithin2MmAnd03DegreesOfTheTruth) {
   for (const bool noise : {false, true})
     for (const Placement& p : {Placement{0.8, 35, 180}, Placement{0.9, 45, 160}, Placement{0.7, 28, 195},
                                Placement{1.0, 50, 175}}) {
-      const Pose3 truth = cameraPose(p.distance, p.elevation, p.azimuth);
+      const Pose3 truth = simCameraPose(p.distance, p.elevation, p.azimuth);
       const calibration::SheetFit fit = calibration::fitCameraPoseToSheets(scene.capture(truth, 3, noise), layout);
       const PoseError error = errorBetween(truth, fit.T_W_C);
       std::cout << (noise ? "kinect noise" : "exact     ") << ": camera at " << p.distance << " m, " << p.elevation
@@ -187,7 +165,7 @@ TEST(SheetCalibration, TheCameraIsFoundWithin2MmAnd03DegreesOfTheTruth) {
 TEST(SheetCalibration, AomCalibrateWritesThePoseFromTheSheets) {
   TempFolder folder("sheet_calibrate");
   const calibration::SheetLayout layout = calibration::readSheetLayout(std::string(AOM_SOURCE_DIR) + "/" + kLayout);
-  const Pose3 truth = cameraPose(0.85, 40, 185);
+  const Pose3 truth = simCameraPose(0.85, 40, 185);
   const fs::path recorded = recordFrames(SheetScene(simSheets(layout), 3).capture(truth, 3, true), folder.path() / "frames");
   const fs::path config = folder.path() / "replay.yaml", out = folder.path() / "camera.yaml";
   std::ofstream(config) << "camera: {plugin: replay_camera, recording: '" << recorded.string() << "'}\n";
@@ -210,7 +188,7 @@ TEST(SheetCalibration, NoSheetInViewIsAnErrorNamingWhatWasSearched) {
   const calibration::SheetLayout layout = calibration::readSheetLayout(std::string(AOM_SOURCE_DIR) + "/" + kLayout);
   const SheetScene bare({}, 0);
   const std::string error =
-      errorOf([&] { calibration::fitCameraPoseToSheets(bare.capture(cameraPose(0.8, 35, 180), 1, true), layout); });
+      errorOf([&] { calibration::fitCameraPoseToSheets(bare.capture(simCameraPose(0.8, 35, 180), 1, true), layout); });
   EXPECT_NE(error.find("no landmark sheet found: searched the colour image for bright, unsaturated quadrilaterals on the "
                        "table plane (min(R, G, B) above "),
             std::string::npos)
@@ -229,7 +207,7 @@ TEST(SheetCalibration, ASymmetricLayoutOrTooFewSheetsAreRefused) {
   std::ofstream(path) << "sheets:\n  - {centre: [-0.1, 0.19], size: A4}\n  - {centre: [-0.1, -0.19], size: A4}\n";
   const calibration::SheetLayout symmetric = calibration::readSheetLayout(path.string());
   const SheetScene scene(simSheets(symmetric), 0);
-  const auto frames = scene.capture(cameraPose(0.8, 35, 180), 1, false);
+  const auto frames = scene.capture(simCameraPose(0.8, 35, 180), 1, false);
   EXPECT_NE(errorOf([&] { calibration::fitCameraPoseToSheets(frames, symmetric); })
                 .find("fits the 2 sheets found in more than one camera pose (it is symmetric"),
             std::string::npos);

@@ -1,6 +1,7 @@
 #pragma once
 // Helpers shared by the integration tests: running the aom binary, temporary
 // folders, reading files.
+#include <exception>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -29,5 +30,16 @@ class TempFolder {
 
 std::string readFile(const std::filesystem::path& path);
 std::vector<std::string> lines(const std::string& text);
+
+/// What `body` throws, as text, or "(no error)": tests check error messages.
+template <class F>
+std::string errorOf(F&& body) {
+  try {
+    body();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
 
 }  // namespace aom::test

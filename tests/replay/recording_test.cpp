@@ -16,16 +16,6 @@ using namespace aom::recording;
 
 void write(const fs::path& path, const std::string& text) { std::ofstream(path) << text; }
 
-template <class F>
-std::string errorOf(F&& body) {
-  try {
-    body();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
-
 TEST(RecordingDepth, IsStoredAsTumValuesAtFactor5000WithZeroForNoReturn) {
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const std::vector<float> depth{1.0f, 0.61237f, nan, -1.0f, 0.0f, 13.107f, 13.2f, 0.00005f, 0.00011f};

@@ -50,16 +50,6 @@ class Replay : public ::testing::Test {
 };
 TempFolder* Replay::folder_ = nullptr;
 
-template <class F>
-std::string errorOf(F&& body) {
-  try {
-    body();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
-
 TEST_F(Replay, StrictModeReplaysTheRecordingOneForOneAndStopsAtTheFirstDifference) {
   PluginHost host(config("strict"));
   Camera& camera = host.get<Camera>();

@@ -223,7 +223,10 @@ class Pipeline::Impl {
       }
       p.failed = 0;
       const Pose3 motion_W = reg.T_target_source.inverse();
-      p.history = {plan.action, motion_W, yawDeg(motion_W) * kDeg, {}};  // a push that worked: no failure
+      p.history = PushHistory{};  // loop and step are set before each plan; a push that worked has no failure
+      p.history.previous = plan.action;
+      p.history.last_motion_W = motion_W;
+      p.history.last_rotation_rad = yawDeg(motion_W) * kDeg;
       FrameRecord frame = frameOf(current, loop, int(record.frames.size()));
       frame.T_L_odometry = record.frames.back().T_L_odometry * reg.T_target_source;
       frame.fitness = reg.fitness;

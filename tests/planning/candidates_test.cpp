@@ -371,7 +371,9 @@ TEST(Pushability, AStanceNoTallerThanTheOnePushedRoundIsAccepted) {
   EXPECT_FALSE(refused.feasible);
   EXPECT_NE(refused.reason.find("max_height_ratio"), std::string::npos) << refused.reason;
   EXPECT_FALSE(pushableOnX(1.05).feasible);
-  EXPECT_TRUE(pushableOnX(1.2).feasible) << pushableOnX(1.2).reason;
+  const Feasibility accepted = pushableOnX(1.2);
+  EXPECT_TRUE(accepted.feasible) << accepted.reason;
+  EXPECT_NEAR(accepted.score, 1.0 / (0.128 / 0.119), 0.02) << "scored down by max_height_ratio / ratio";
 }
 
 // ---------------------------------------------------------------- termination and bad inputs

@@ -57,6 +57,15 @@ Feasibility pushability(const Obb& obb, ObbSide support, const CandidateSettings
                      ? " (and it is taller than the " + std::to_string(settings.proven_height_ratio) +
                            " of the stance it was pushed round on)"
                      : "")};
+  // Taller than the limit but no taller than the stance just pushed round: feasible, scored down so
+  // that a stance within the limit wins when there is one (the sugar box lying on its 50 mm edge,
+  // ratio 2.0, outscored lying flat by 1 % and then turned 267 deg in 60 pushes instead of 365 in 32).
+  if (ratio > settings.max_height_ratio)
+    return {true, settings.max_height_ratio / ratio,
+            "standing on " + side + " it is " + std::to_string(ratio) + " times as tall as its footprint is narrow, " +
+                "above max_height_ratio = " + std::to_string(settings.max_height_ratio) +
+                "; accepted, scored down: it was pushed round standing at " +
+                std::to_string(settings.proven_height_ratio)};
   return {true, 1.0, ""};
 }
 

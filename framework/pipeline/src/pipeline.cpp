@@ -213,8 +213,7 @@ class Pipeline::Impl {
                     "frame: it was disturbed; ending the loop with " + std::to_string(record.frames.size()) + " frames");
           break;
         }
-        log_.warn(where + (pushed.success ? "registration fitness " + fixed(reg.fitness, 2) + " < " +
-                                                fixed(s_.min_step_fitness, 2) + " (min_step_fitness); frame dropped"
+        log_.warn(where + (pushed.success ? registrationProblem(reg) + "; frame dropped"
                                           : "push failed (" + pushed.message + ")") +
                   "; planning a new push on what the camera sees now");
         p.latest = std::move(current);
@@ -341,6 +340,16 @@ class Pipeline::Impl {
     model_M_ = perception::removeStatisticalOutliers(
         perception::fuseVoxelGrid({model_M_, perception::transformed(partial, record.T_M_L)}, s_.model_voxel));
     ++model_merges_;
+  }
+
+  /// Why a step's registration is not kept: too little overlap, or a fit the
+  /// plugin does not trust (it said so even with enough overlap).
+  std::string registrationProblem(const RegistrationResult& reg) const {
+    if (reg.fitness < s_.min_step_fitness)
+      return "registration fitness " + fixed(reg.fitness, 2) + " < " + fixed(s_.min_step_fitness, 2) +
+             " (min_step_fitness)";
+    return "registration did not converge (fitness " + fixed(reg.fitness, 2) + " after " +
+           std::to_string(reg.iterations) + " iterations: the points leave a slide or turn free, or the iterations ran out)";
   }
 
   /// The object rests on the table in every loop: a registered model whose

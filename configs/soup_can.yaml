@@ -10,9 +10,13 @@ push_planner:
   push_distance: 0.03
   push_height: 0.04
 registration:
-  # Turning about its axis changes nothing of its shape: only the colour holds that rotation, and the
-  # default 20 iterations at the fine level end before it settles (frames dropped as "not converged").
-  max_iterations: [30, 80]
+  # Turning about its axis changes nothing of its shape: only the colour holds that rotation. The default
+  # coarse level (12 mm voxels) averages the label away and slides the keypoint guess back towards no turn
+  # (loop 1 estimated 258 deg in 60 pushes, closure 105 deg before optimisation; F 0.88); the fine level
+  # alone, from the guess, keeps it (366 deg in 57 pushes, closure 3.6 deg; F 0.96).
+  voxel_sizes: [0.004]
+  max_correspondence_distances: [0.01]
+  max_iterations: [80]
 loop_optimizer: {plugin: pose_graph}
 stability_checker:
   # Lying on its round side it rolls away, yet the points within 5 mm of the table form a 36 mm strip that

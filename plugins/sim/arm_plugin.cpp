@@ -89,11 +89,8 @@ class SimArm final : public Arm, private MotionCostModel {
       if (report.unstable) return failure("physics unstable during '" + std::string(w.name) + "'");
     }
     physics.settle(1.0);
-    if (!touched) return failure("no contact: the gripper never touched the object");
-    if (std::string problem = objectProblem(); !problem.empty()) return failure(problem);
-    const Eigen::Vector3d down_O = before.linear().transpose() * -Eigen::Vector3d::UnitZ();
-    if ((physics.objectPose().linear() * down_O).dot(-Eigen::Vector3d::UnitZ()) < std::cos(20.0 * M_PI / 180.0))
-      return failure("object fell or tipped: it no longer stands on the side it stood on");
+    if (std::string problem = pushOutcomeProblem(physics, before, touched, "the gripper"); !problem.empty())
+      return failure(problem);
     return {true, "pushed", physics.time(), Pose3::Identity()};
   }
 
@@ -103,18 +100,13 @@ class SimArm final : public Arm, private MotionCostModel {
     for (const GraspPlan& step : steps)
       if (const MotionEstimate reach = estimatePath(allWaypoints(step)); !reach.reachable) return failure(reach.reason);
     Physics& physics = world_->physics();
-    // The side to put down, in the object's own frame (checked against the truth afterwards).
-    const Eigen::Vector3d support_O =
-        physics.objectPose().linear().transpose() * (action.obb.T_W_B.linear() * sideNormal(action.task.support));
+    const Eigen::Vector3d support_O = supportSideInObject(physics, action);
     Pose3 intended = Pose3::Identity();
     for (const GraspPlan& step : steps) {
       if (std::string problem = executeStep(step); !problem.empty()) return failure(problem);
       intended = settledMotion(step) * intended;
     }
-    if (std::string problem = onTableProblem(); !problem.empty()) return failure(problem);
-    const Eigen::Vector3d down_now = physics.objectPose().linear() * support_O;
-    if (down_now.dot(-Eigen::Vector3d::UnitZ()) < std::cos(25.0 * M_PI / 180.0))
-      return failure("object fell or tipped: the requested side does not face the table");
+    if (std::string problem = supportOutcomeProblem(physics, support_O); !problem.empty()) return failure(problem);
     ActionResult result{true, "support changed: " + action.task.name() + (steps.size() > 1 ? " in two steps" : ""),
                         physics.time(), intended};
     return result;
@@ -238,7 +230,6 @@ class SimArm final : public Arm, private MotionCostModel {
   }
 
   std::string onTableProblem() const { return objectOffTableProblem(world_->physics()); }
-  std::string objectProblem() const { return sim::objectProblem(world_->physics()); }
 
   ActionResult failure(const std::string& reason) {
     park(0.6);

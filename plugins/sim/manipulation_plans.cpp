@@ -173,4 +173,25 @@ std::string objectProblem(const Physics& physics) {
   return "";
 }
 
+std::string pushOutcomeProblem(const Physics& physics, const Pose3& before, bool touched, const std::string& mover) {
+  if (!touched) return "no contact: " + mover + " never touched the object";
+  if (std::string problem = objectProblem(physics); !problem.empty()) return problem;
+  const Eigen::Vector3d down_O = before.linear().transpose() * -Eigen::Vector3d::UnitZ();
+  if ((physics.objectPose().linear() * down_O).dot(-Eigen::Vector3d::UnitZ()) < std::cos(20.0 * M_PI / 180.0))
+    return "object fell or tipped: it no longer stands on the side it stood on";
+  return "";
+}
+
+Eigen::Vector3d supportSideInObject(const Physics& physics, const SupportChangeAction& action) {
+  return physics.objectPose().linear().transpose() * (action.obb.T_W_B.linear() * sideNormal(action.task.support));
+}
+
+std::string supportOutcomeProblem(const Physics& physics, const Eigen::Vector3d& support_O) {
+  if (std::string problem = objectOffTableProblem(physics); !problem.empty()) return problem;
+  const Eigen::Vector3d down_now = physics.objectPose().linear() * support_O;
+  if (down_now.dot(-Eigen::Vector3d::UnitZ()) < std::cos(25.0 * M_PI / 180.0))
+    return "object fell or tipped: the requested side does not face the table";
+  return "";
+}
+
 }  // namespace aom::sim

@@ -126,11 +126,8 @@ class MjcfArm final : public Arm, private MotionCostModel {
       if (report.unstable) return failure("physics unstable during '" + std::string(segment.name) + "'");
     }
     physics.settle(1.0);
-    if (!touched) return failure("no contact: the robot never touched the object");
-    if (std::string problem = objectProblem(); !problem.empty()) return failure(problem);
-    const Eigen::Vector3d down_O = before.linear().transpose() * -Eigen::Vector3d::UnitZ();
-    if ((physics.objectPose().linear() * down_O).dot(-Eigen::Vector3d::UnitZ()) < std::cos(20.0 * kDeg))
-      return failure("object fell or tipped: it no longer stands on the side it stood on");
+    if (std::string problem = pushOutcomeProblem(physics, before, touched, "the robot"); !problem.empty())
+      return failure(problem);
     return {true, "pushed", physics.time(), Pose3::Identity()};
   }
 
@@ -140,18 +137,13 @@ class MjcfArm final : public Arm, private MotionCostModel {
     if (!steps.front().problem.empty()) return failure(steps.front().problem);
     if (const MotionEstimate reach = estimateSupportChange(action); !reach.reachable) return failure(reach.reason);
     Physics& physics = world_->physics();
-    // The side to put down, in the object's own frame (checked against the truth afterwards).
-    const Eigen::Vector3d support_O =
-        physics.objectPose().linear().transpose() * (action.obb.T_W_B.linear() * sideNormal(action.task.support));
+    const Eigen::Vector3d support_O = supportSideInObject(physics, action);
     Pose3 intended = Pose3::Identity();
     for (const GraspPlan& step : steps) {
       if (std::string problem = executeStep(step); !problem.empty()) return failure(problem);
       intended = settledMotion(step) * intended;
     }
-    if (std::string problem = onTableProblem(); !problem.empty()) return failure(problem);
-    const Eigen::Vector3d down_now = physics.objectPose().linear() * support_O;
-    if (down_now.dot(-Eigen::Vector3d::UnitZ()) < std::cos(25.0 * kDeg))
-      return failure("object fell or tipped: the requested side does not face the table");
+    if (std::string problem = supportOutcomeProblem(physics, support_O); !problem.empty()) return failure(problem);
     return {true, "support changed: " + action.task.name() + (steps.size() > 1 ? " in two steps" : ""), physics.time(),
             intended};
   }
@@ -308,7 +300,6 @@ class MjcfArm final : public Arm, private MotionCostModel {
   // --- outcome -----------------------------------------------------------
 
   std::string onTableProblem() const { return objectOffTableProblem(world_->physics()); }
-  std::string objectProblem() const { return sim::objectProblem(world_->physics()); }
 
   ActionResult failure(const std::string& reason) {
     park(0.0);

@@ -1,5 +1,7 @@
 // sim_arm: pushes and support changes carried out by the world's floating
 // gripper through physics; reachability and path cost from a Barrett WAM model.
+#include <algorithm>
+#include <cmath>
 #include <random>
 #include <sstream>
 
@@ -79,6 +81,13 @@ class SimArm final : public Arm, private MotionCostModel {
     }
     const std::vector<Waypoint> plan = pushPlan(action);
     if (const MotionEstimate reach = estimatePath(plan); !reach.reachable) return failure(reach.reason);
+    {  // which of the tilts pushPlan() chose (debug log); plan[1] is 'before contact'
+      const double tilt = std::acos(std::clamp(-plan[1].T_W_G.linear()(2, 2), -1.0, 1.0)) * 180 / M_PI;
+      std::ostringstream line;
+      line.precision(3);
+      line << "push plan: fingers tilted " << tilt << " deg";
+      log().debug(line.str());
+    }
     Physics& physics = world_->physics();
     const Pose3 before = physics.objectPose();
     physics.setOpening(0.0, 0.3);
@@ -87,8 +96,19 @@ class SimArm final : public Arm, private MotionCostModel {
       const MotionReport report = physics.moveGripper(w.T_W_G, speed_ * w.speed_scale, angular_speed_);
       touched |= report.touched_object;
       if (report.unstable) return failure("physics unstable during '" + std::string(w.name) + "'");
+      trace(w.name, report);
+      // The free-space move from the park pose runs down to safe_height over the
+      // object: a spray bottle 262 mm tall was knocked over there (tilted 56 deg
+      // before the push began), which looked like a push that tipped it.
+      if (report.touched_object && &w == &plan.front()) {
+        std::ostringstream why;
+        why << "the gripper hit the object on its way down to '" << w.name << "' at " << safe_height_
+            << " m above the table (safe_height): set the arm's safe_height above the object's top";
+        return failure(why.str());
+      }
     }
     physics.settle(1.0);
+    trace("settled");
     if (std::string problem = pushOutcomeProblem(physics, before, touched, "the gripper"); !problem.empty())
       return failure(problem);
     return {true, "pushed", physics.time(), Pose3::Identity()};
@@ -219,13 +239,17 @@ class SimArm final : public Arm, private MotionCostModel {
 
   // --- outcome -----------------------------------------------------------
 
-  /// Where object and gripper are after a phase (debug log).
-  void trace(const char* phase) const {
+  /// Where object and gripper are after a phase, the object's z axis from vertical,
+  /// and the highest contact of the phase's motion (debug log).
+  void trace(const char* phase, const MotionReport& report = {}) const {
     const Physics& physics = world_->physics();
     std::ostringstream line;
     line.precision(3);
-    line << phase << ": object at " << physics.objectPose().translation().transpose() << ", gripper at "
+    const Pose3 T = physics.objectPose();
+    const double tilt_deg = std::acos(std::clamp(T.linear()(2, 2), -1.0, 1.0)) * 180 / M_PI;
+    line << phase << ": object at " << T.translation().transpose() << " tilted " << tilt_deg << " deg, gripper at "
          << physics.gripperPose().translation().transpose() << ", opening " << physics.fingerOpening();
+    if (report.touched_object) line << ", touched up to " << report.highest_contact << " m";
     log().debug(line.str());
   }
 

@@ -163,7 +163,10 @@ struct Physics::Impl {
     mj_step(model, data);
     for (int i = 0; i < data->ncon; ++i) {
       const int b1 = model->geom_bodyid[data->contact[i].geom1], b2 = model->geom_bodyid[data->contact[i].geom2];
-      if ((b1 == object_body && isGripperBody(b2)) || (b2 == object_body && isGripperBody(b1))) report.touched_object = true;
+      if ((b1 == object_body && isGripperBody(b2)) || (b2 == object_body && isGripperBody(b1))) {
+        report.touched_object = true;
+        report.highest_contact = std::max(report.highest_contact, double(data->contact[i].pos[2]));
+      }
     }
     if (data->warning[mjWARN_BADQACC].number > 0) report.unstable = true;
   }

@@ -61,6 +61,7 @@ struct GripperPart {
 struct MotionReport {
   bool touched_object = false;  ///< the gripper (or robot) touched the object during the motion
   bool unstable = false;        ///< MuJoCo flagged the simulation as diverging
+  double highest_contact = -1.0;  ///< metres above the table of the highest object-gripper contact; -1: none (debug log)
 };
 
 class Physics {

@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include "kinect_model.hpp"
+#include "manipulation_plans.hpp"
+#include "physics.hpp"
 #include "sim_host.hpp"
 
 namespace fs = std::filesystem;
@@ -330,6 +332,95 @@ TEST(SimArm, FacePushesTurnTheTallCrackerBoxWithoutTippingIt) {
   }
   std::cout << "cracker box: 12 face pushes turned it " << total * 180 / M_PI << " deg\n";
   EXPECT_GT(std::abs(total), 45.0 * M_PI / 180);
+}
+
+/// A push on the spray bottle's round body from the +y side, 20 mm off the push
+/// line through its axis, at 40 mm: the free-space move from the park pose
+/// (x 0.15, y -0.55) to above it crosses over the bottle.
+PushAction sprayBottlePush(const GroundTruth& truth) {
+  // The axis is the centre of the foot (the origin is the bounds' centre, off-axis by the nozzle).
+  Eigen::AlignedBox3d foot;
+  const Eigen::AlignedBox3d box = meshBounds(truth);
+  for (const auto& v : truth.objectMesh().vertices)
+    if (v.z() < box.min().z() + 0.002) foot.extend(v.cast<double>());
+  const Eigen::Vector3d axis_W = truth.objectPose() * foot.center();
+  PushAction push;
+  push.contact_W = axis_W + Eigen::Vector3d(-0.02, std::sqrt(0.03 * 0.03 - 0.02 * 0.02), 0.0);
+  push.contact_W.z() = 0.04;
+  push.direction_W = -Eigen::Vector3d::UnitY();
+  push.distance = 0.02;
+  return push;
+}
+
+// The spray bottle stands 262 mm tall; the free-space moves run down to the
+// arm's safe_height (0.2 m) on their way above the push. At the first push of
+// every spray_bottle run the fingers swept through its neck and head there
+// (tilted 56 deg before the gripper reached the push): the push seemed to tip it.
+TEST(SimArm, ATallObjectIsKnockedOverBelowTheSafeHeightAndTheFailureSaysSo) {
+  const std::string world = "world: {plugin: mujoco_world, paper_sheets: 0, object: spray_bottle}\n";
+  {
+    SimHost sim(world + kArm);
+    const ActionResult result = sim.arm().push(sprayBottlePush(sim.truth()));
+    EXPECT_FALSE(result.success);
+    EXPECT_NE(result.message.find("on its way down to 'above the push'"), std::string::npos) << result.message;
+    EXPECT_NE(result.message.find("safe_height"), std::string::npos) << result.message;
+  }
+  SimHost sim(world + "arm: {plugin: sim_arm, safe_height: 0.32}\n");
+  const Pose3 before = sim.truth().objectPose();
+  const ActionResult result = sim.arm().push(sprayBottlePush(sim.truth()));
+  ASSERT_TRUE(result.success) << result.message;
+  const Pose3 after = sim.truth().objectPose();
+  EXPECT_LT(aom::test::tiltOf(after), 2.0 * M_PI / 180) << "tilted " << aom::test::tiltOf(after) * 180 / M_PI << " deg";
+  EXPECT_GT((after.translation() - before.translation()).norm(), 0.01) << "the push moved it";
+}
+
+/// The highest contact between gripper and spray bottle from 'before contact'
+/// to 'back off' of a push with the fingers tilted `tilt_deg`; -1 without one.
+double highestContactOfPush(double tilt_deg) {
+  sim::PhysicsConfig config;
+  config.object_mass = 0.4;
+  config.gripper_park = Pose3(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()));
+  config.gripper_park.translation() = Eigen::Vector3d(0.15, -0.55, 0.45);
+  const sim::ObjectModel bottle = sim::generateObject("spray_bottle");
+  sim::Physics physics(config, bottle);
+  physics.settle(1.0);
+  Eigen::Vector3d foot_O = Eigen::Vector3d::Zero();  // the body's axis: the centre of the foot
+  int n = 0;
+  const float bottom = bottle.bounds().min().z();
+  for (const auto& p : bottle.mesh.positions)
+    if (p.z() < bottom + 0.002f) foot_O += p.cast<double>(), ++n;
+  const Eigen::Vector3d axis_W = physics.objectPose() * (foot_O / n);
+  // From -y towards +y at 40 mm (spray_bottle.yaml), grazing the body 28 mm off the push line through its
+  // axis and 40 mm on: this reproduces the 0.128 m contact of the spray_bottle runs' rocking pushes.
+  constexpr double offset = 0.028;
+  PushAction push;
+  push.contact_W = axis_W + Eigen::Vector3d(offset, -std::sqrt(0.03 * 0.03 - offset * offset), 0.0);
+  push.contact_W.z() = 0.04;
+  push.direction_W = Eigen::Vector3d::UnitY();
+  push.distance = 0.04;
+  sim::PlanSettings settings;
+  settings.safe_height = 0.32;
+  settings.park = config.gripper_park;
+  const std::vector<sim::Waypoint> plan = sim::pushWaypoints(push, tilt_deg * M_PI / 180, settings);
+  double highest = -1.0;
+  for (std::size_t i = 0; i < 4; ++i) {
+    const sim::MotionReport report = physics.moveGripper(plan[i].T_W_G, 0.15 * plan[i].speed_scale, 1.2);
+    if (i >= 1) highest = std::max(highest, report.highest_contact);
+  }
+  return highest;
+}
+
+// Pushed near the edge of its round body the spray bottle slides sideways off
+// the finger tips, and the palm (184 mm wide across the push) comes on; at 20 deg
+// its lower front edge, 21 mm behind the tips and 90 mm above them, reached the
+// body at 128 mm (in the runs too: it rocked 4-8 deg and was dragged back 30 mm
+// with the gripper). At 30 deg (spray_bottle.yaml) it stays clear.
+TEST(SimArm, PushingTheTallRoundSprayBottleOffCentreOnlyTheFingerTipsTouchItAtThirtyDegrees) {
+  const double at20 = highestContactOfPush(20.0), at30 = highestContactOfPush(30.0);
+  std::cout << "highest contact: " << at20 << " m at 20 deg, " << at30 << " m at 30 deg\n";
+  EXPECT_GT(at20, 0.1) << "at 20 deg the palm touches the body";
+  EXPECT_GT(at30, 0.0) << "the push touched it";
+  EXPECT_LT(at30, 0.06) << "at 30 deg only the finger tips (pushing at 40 mm) touch it";
 }
 
 // Closing the fingers in one step slammed them into a mesh's hull so deep that

@@ -27,3 +27,7 @@ pipeline:
   # 102 mm tall on 66 mm: it stands at 1.55 from the start and loop 1 turns it there; upside down (the
   # support change that shows its bottom) it stands the same.
   max_height_ratio: 1.8
+features:
+  # The label is the only cue for the turn: ASIFT on the full-resolution crop (the default 0.5 halves the
+  # inliers, and loop 1 estimated 293 deg in 60 pushes: no complete model).
+  image_scale: 1.0

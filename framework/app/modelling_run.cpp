@@ -167,6 +167,7 @@ nlohmann::json runMetrics(const pipeline::Result& result, const core::TimingTota
                                  {"after_deg", l.closure_after_deg},
                                  {"after_mm", l.closure_after_mm}});
   for (const auto& [key, entry] : timings.entries) m["stage_seconds"][key.first + "." + key.second] = entry.seconds;
+  for (const auto& [phase, seconds] : result.framework_seconds) m["framework_seconds"][phase] = seconds;
   return m;
 }
 

@@ -22,6 +22,7 @@
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/Surface_mesh_default_triangulation_3.h>
 #include <CGAL/compute_average_spacing.h>
+#include <CGAL/grid_simplify_point_set.h>
 #include <CGAL/jet_estimate_normals.h>
 #include <CGAL/make_surface_mesh.h>
 #include <CGAL/mst_orient_normals.h>
@@ -51,6 +52,7 @@ struct Settings {
   int neighbours = 18;
   bool use_input_normals = true;
   double trim_distance = 0.01;
+  double input_cell = 0.002;
 };
 
 class CgalPoisson final : public Mesher {
@@ -71,6 +73,13 @@ class CgalPoisson final : public Mesher {
     s.flag("use_input_normals", true, "use the cloud's normals when it has them (else always estimate)");
     s.real("trim_distance", 0.01, "m", "remove faces with a vertex farther than this from every point (invented surface); 0 keeps all")
         .range(0.0, 1.0);
+    // 2 mm: the default run's 127 k-point model (1.4 mm spacing) becomes 71 k
+    // points and meshing takes 5 s instead of 11 s (3808 instead of 10990
+    // vertices: the implicit function of fewer points is smoother).
+    s.real("input_cell", 0.002, "m",
+           "keep one point per cell of this size before reconstructing (CGAL grid_simplify_point_set); the "
+           "output's resolution still follows the whole cloud's spacing; 0 keeps all")
+        .range(0.0, 0.05);
     return s;
   }
 
@@ -78,14 +87,17 @@ class CgalPoisson final : public Mesher {
   void onConfigure(const Params& params, Context&) override {
     settings_ = {params.real("spacing_factor"), params.real("sm_angle"),           params.real("sm_radius"),
                  params.real("sm_distance"),    int(params.integer("normal_neighbours")), params.flag("use_input_normals"),
-                 params.real("trim_distance")};
+                 params.real("trim_distance"),  params.real("input_cell")};
   }
 
   TriangleMesh doReconstruct(const PointCloud& cloud) override {
     seedCgalRandom(context());
     std::vector<PointNormal> points = orientedPoints(cloud);
+    // The spacing of the whole cloud sets the output's resolution, so that
+    // thinning the input only makes the implicit function cheaper.
     const double spacing = CGAL::compute_average_spacing<CGAL::Sequential_tag>(
                                points, 6, CGAL::parameters::point_map(PointMap())) * settings_.spacing_factor;
+    if (settings_.input_cell > 0.0) thin(points);
     Mesh mesh = poisson(points, spacing);
     TriangleMesh out = toMesh(mesh);
     if (signedVolume(out) < 0.0)  // inward normals (MST's guess) wind the faces inwards
@@ -127,6 +139,13 @@ class CgalPoisson final : public Mesher {
     points.erase(unoriented, points.end());
     if (dropped) log().debug("cgal_poisson: " + std::to_string(dropped) + " points without an oriented normal dropped");
     requirePoints(points.size(), points.size() + dropped, kMinPoints, context(), "points with oriented normals");
+  }
+
+  void thin(std::vector<PointNormal>& points) const {
+    const std::size_t before = points.size();
+    points.erase(CGAL::grid_simplify_point_set(points, settings_.input_cell, CGAL::parameters::point_map(PointMap())),
+                 points.end());
+    requirePoints(points.size(), before, kMinPoints, context(), "Poisson reconstruction after input_cell thinning");
   }
 
   void trim(TriangleMesh& mesh, const std::vector<Nearest>& nearest) const {

@@ -1,5 +1,6 @@
 #include "descriptor_matching.hpp"
 
+#include <cmath>
 #include <string>
 
 #include <opencv2/features2d.hpp>
@@ -26,20 +27,42 @@ class SeededOpenCvRng {
   cv::RNG saved_;
 };
 
-cv::Ptr<cv::DescriptorMatcher> makeMatcher(int descriptor_type, const MatchingOptions& options) {
-  if (descriptor_type == CV_32F)
-    return cv::makePtr<cv::FlannBasedMatcher>(cv::makePtr<cv::flann::KDTreeIndexParams>(4),
-                                              cv::makePtr<cv::flann::SearchParams>(options.flann_checks));
-  if (descriptor_type == CV_8U) return cv::BFMatcher::create(cv::NORM_HAMMING);
-  throw Error("descriptor matching: descriptor type " + std::to_string(descriptor_type) +
-              " is neither float (CV_32F, FLANN) nor binary (CV_8U, Hamming); use a detector with one of those");
+/// Float descriptors: FLANN's randomised kd-trees, built once on `train`, then
+/// searched for the query rows in parallel (cv::parallel_for_). Each query's
+/// search only reads the trees, so the result is the one cv::FlannBasedMatcher
+/// gives (same trees, same checks), whatever the split: on the milk box frames
+/// (about 4.5 k ASIFT keypoints each) matching took as long as detection with
+/// one thread.
+std::vector<std::vector<cv::DMatch>> flannNearest(const cv::Mat& query, const cv::Mat& train, int k,
+                                                  const MatchingOptions& options) {
+  cv::flann::Index index;
+  {
+    const SeededOpenCvRng seeded(options.seed);
+    index.build(train, cv::flann::KDTreeIndexParams(4));
+  }
+  const cv::flann::SearchParams search(options.flann_checks);
+  std::vector<std::vector<cv::DMatch>> result(std::size_t(query.rows));
+  cv::parallel_for_(cv::Range(0, query.rows), [&](const cv::Range& rows) {
+    cv::Mat indices, squared;
+    index.knnSearch(query.rowRange(rows.start, rows.end), indices, squared, k, search);
+    for (int r = 0; r < indices.rows; ++r) {
+      std::vector<cv::DMatch>& matches = result[std::size_t(rows.start + r)];
+      for (int j = 0; j < k; ++j)
+        if (const int i = indices.at<int>(r, j); i >= 0)
+          matches.emplace_back(rows.start + r, i, 0, std::sqrt(squared.at<float>(r, j)));
+    }
+  });
+  return result;
 }
 
 std::vector<std::vector<cv::DMatch>> nearest(const cv::Mat& query, const cv::Mat& train, int k,
                                              const MatchingOptions& options) {
+  if (query.type() == CV_32F) return flannNearest(query, train, k, options);
+  if (query.type() != CV_8U)
+    throw Error("descriptor matching: descriptor type " + std::to_string(query.type()) +
+                " is neither float (CV_32F, FLANN) nor binary (CV_8U, Hamming); use a detector with one of those");
   std::vector<std::vector<cv::DMatch>> result;
-  const SeededOpenCvRng seeded(options.seed);
-  makeMatcher(query.type(), options)->knnMatch(query, train, result, k);
+  cv::BFMatcher::create(cv::NORM_HAMMING)->knnMatch(query, train, result, k);
   return result;
 }
 

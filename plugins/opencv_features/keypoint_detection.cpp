@@ -68,13 +68,13 @@ std::pair<int, int> widen(int start, int length, int minimum, int limit) {
 }
 
 /// Bounding box of the non-zero pixels of `mask`, grown by `margin` and to at least
-/// kMinCropSide a side, inside the image.
-cv::Rect grownBoundingBox(const cv::Mat& mask, int margin) {
+/// `min_side` a side, inside the image.
+cv::Rect grownBoundingBox(const cv::Mat& mask, int margin, int min_side) {
   const cv::Rect box = cv::boundingRect(mask);
   cv::Rect grown = cv::Rect(box.x - margin, box.y - margin, box.width + 2 * margin, box.height + 2 * margin) &
                    cv::Rect(0, 0, mask.cols, mask.rows);
-  std::tie(grown.x, grown.width) = widen(grown.x, grown.width, kMinCropSide, mask.cols);
-  std::tie(grown.y, grown.height) = widen(grown.y, grown.height, kMinCropSide, mask.rows);
+  std::tie(grown.x, grown.width) = widen(grown.x, grown.width, min_side, mask.cols);
+  std::tie(grown.y, grown.height) = widen(grown.y, grown.height, min_side, mask.rows);
   return grown;
 }
 
@@ -108,17 +108,31 @@ cv::Mat greyImage(const RgbdFrame& frame) {
   return grey;
 }
 
-FrameFeatures detectFeatures(cv::Feature2D& detector, const cv::Mat& grey, const cv::Mat& mask, int crop_margin) {
+FrameFeatures detectFeatures(cv::Feature2D& detector, const cv::Mat& grey, const cv::Mat& mask, int crop_margin,
+                             double image_scale) {
   FrameFeatures features;
   if (cv::countNonZero(mask) == 0) return features;
-  const cv::Rect roi = crop_margin >= 0 ? grownBoundingBox(mask, crop_margin) : cv::Rect(0, 0, grey.cols, grey.rows);
+  // kMinCropSide holds for the image the detector sees, after scaling.
+  const int min_side = int(std::ceil(kMinCropSide / image_scale));
+  const cv::Rect roi =
+      crop_margin >= 0 ? grownBoundingBox(mask, crop_margin, min_side) : cv::Rect(0, 0, grey.cols, grey.rows);
   // Copies, not views: a detector may then not read pixels outside the crop.
-  detector.detectAndCompute(grey(roi).clone(), mask(roi).clone(), features.keypoints, features.descriptors);
+  cv::Mat image = grey(roi).clone(), image_mask = mask(roi).clone();
+  if (image_scale != 1.0) {
+    cv::resize(grey(roi), image, cv::Size(), image_scale, image_scale, cv::INTER_AREA);
+    cv::resize(mask(roi), image_mask, image.size(), 0.0, 0.0, cv::INTER_NEAREST);
+  }
+  detector.detectAndCompute(image, image_mask, features.keypoints, features.descriptors);
   if (features.descriptors.rows != int(features.keypoints.size()))
     throw Error(std::string("keypoint detection: ") + std::to_string(features.keypoints.size()) + " keypoints but " +
                 std::to_string(features.descriptors.rows) +
                 " descriptor rows; the detector must describe every keypoint it returns");
-  for (cv::KeyPoint& keypoint : features.keypoints) keypoint.pt += cv::Point2f(float(roi.x), float(roi.y));
+  // Pixel centres: scaled pixel i covers original pixels [i, i + 1) / scale.
+  const float to_original = float(1.0 / image_scale), shift = 0.5f * to_original - 0.5f;
+  for (cv::KeyPoint& keypoint : features.keypoints) {
+    keypoint.pt = keypoint.pt * to_original + cv::Point2f(float(roi.x) + shift, float(roi.y) + shift);
+    keypoint.size *= to_original;
+  }
   if (!features.keypoints.empty()) sortCanonically(features);
   return features;
 }

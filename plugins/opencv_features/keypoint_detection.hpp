@@ -28,9 +28,12 @@ cv::Mat greyImage(const RgbdFrame& frame);
 /// Detects and describes keypoints inside `mask` (non-zero pixels). With
 /// `crop_margin` >= 0 only the mask's bounding box grown by that many pixels
 /// (and to at least 64 px a side) is processed; keypoints are shifted back to
-/// full-image coordinates.
+/// full-image coordinates. With `image_scale` below 1 the crop is shrunk by
+/// that factor (area averaging) before detection and keypoint positions and
+/// sizes are mapped back to full-image pixels.
 /// Keypoints are sorted into a canonical order so that results do not depend
 /// on the order OpenCV's worker threads deliver them.
-FrameFeatures detectFeatures(cv::Feature2D& detector, const cv::Mat& grey, const cv::Mat& mask, int crop_margin);
+FrameFeatures detectFeatures(cv::Feature2D& detector, const cv::Mat& grey, const cv::Mat& mask, int crop_margin,
+                             double image_scale = 1.0);
 
 }  // namespace aom::opencv_features

@@ -44,11 +44,16 @@ std::vector<std::pair<Eigen::Vector3f, Eigen::Vector3f>> inlierPairs(const std::
 
 }  // namespace
 
-void OpenCvMatcher::declareSharedParameters(ParamSchema& s, std::int64_t crop_margin, bool float_descriptors) {
+void OpenCvMatcher::declareSharedParameters(ParamSchema& s, std::int64_t crop_margin, bool float_descriptors,
+                                            double image_scale) {
   s.integer("crop_margin", crop_margin, "px",
             "detect only in the mask's bounding box grown by this margin (-1: whole image); the margin keeps "
             "descriptor patches at the object's outline whole")
       .range(-1, 4096);
+  s.real("image_scale", image_scale, "",
+         "detect in the crop shrunk by this factor (area averaging); keypoints are mapped back to full-image "
+         "pixels, so their depth is looked up at full resolution")
+      .range(0.25, 1.0);
   s.real("ratio", 0.75, "", "Lowe's ratio test: keep a match when its distance is below ratio x the second best")
       .range(0.1, 1.0);
   s.flag("cross_check", false, "keep only matches that are also the best match from the current frame back");
@@ -69,6 +74,7 @@ void OpenCvMatcher::declareSharedParameters(ParamSchema& s, std::int64_t crop_ma
 
 void OpenCvMatcher::onConfigure(const Params& params, Context& context) {
   crop_margin_ = int(params.integer("crop_margin"));
+  image_scale_ = params.real("image_scale");
   min_inliers_ = int(params.integer("min_inliers"));
   matching_.ratio = params.real("ratio");
   matching_.cross_check = params.flag("cross_check");
@@ -87,7 +93,7 @@ FrameFeatures OpenCvMatcher::describe(const RgbdFrame& frame, const ImageMask& m
   const cv::Mat usable = usableObjectMask(frame, mask, which);
   if (cv::countNonZero(usable) == 0) return {};
   if (const FrameFeatures* known = cache_.find(frame.rgb, usable)) return *known;
-  FrameFeatures features = detectFeatures(*detector_, greyImage(frame), usable, crop_margin_);
+  FrameFeatures features = detectFeatures(*detector_, greyImage(frame), usable, crop_margin_, image_scale_);
   cache_.store(frame.rgb, usable, features);
   return features;
 }

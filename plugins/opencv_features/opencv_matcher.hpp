@@ -15,9 +15,10 @@ namespace aom::opencv_features {
 
 class OpenCvMatcher : public FeatureMatcher {
  public:
-  /// Declares the keys every matcher reads. `crop_margin` is the plugin's
-  /// default margin; `float_descriptors` adds the FLANN setting.
-  static void declareSharedParameters(ParamSchema& schema, std::int64_t crop_margin, bool float_descriptors);
+  /// Declares the keys every matcher reads. `crop_margin` and `image_scale`
+  /// are the plugin's defaults; `float_descriptors` adds the FLANN setting.
+  static void declareSharedParameters(ParamSchema& schema, std::int64_t crop_margin, bool float_descriptors,
+                                      double image_scale = 1.0);
 
  protected:
   void onConfigure(const Params& params, Context& context) final;
@@ -36,6 +37,7 @@ class OpenCvMatcher : public FeatureMatcher {
 
   cv::Ptr<cv::Feature2D> detector_;
   int crop_margin_ = -1;
+  double image_scale_ = 1.0;
   int min_inliers_ = 12;
   MatchingOptions matching_;
   RansacOptions ransac_;

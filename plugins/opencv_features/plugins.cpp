@@ -67,6 +67,15 @@ class AsiftMatcher final : public OpenCvMatcher {
   static constexpr const char* kSummary =
       "ASIFT (cv::AffineFeature over SIFT) in the cropped object mask, FLANN matches, depth-lifted rigid RANSAC";
 
+  // Why image_scale 0.5: SIFT doubles its input before the first octave, so
+  // the half-size crop is still sampled at the frame's own resolution, and
+  // each of the 44 views costs a quarter. aom-bench-perception, milk box
+  // pairs on one core: 957 ms and 772 inliers a pair at 1.0, 202 ms and 223
+  // inliers at 0.5, rotation error 0.27 vs 0.47 deg (ICP refines either).
+  // The default run stays within the targets at 0.5; the soup can, whose
+  // only cue for the turn is its label, needs 1.0 (configs/soup_can.yaml).
+  static constexpr double kAsiftImageScale = 0.5;
+
   // Why crop_margin: ASIFT runs SIFT's whole pyramid on each of its 43
   // warped views (default tilts and rotations), and a detection mask only
   // drops keypoints afterwards, so the cost follows the image area, not the
@@ -91,7 +100,7 @@ class AsiftMatcher final : public OpenCvMatcher {
     s.real("rotate_step_base", 72.0, "deg", "rotation step at tilt t is rotate_step_base / t (72 in Yu & Morel)")
         .range(10.0, 180.0);
     declareSiftParameters(s, " per simulated view");
-    declareSharedParameters(s, kSiftCropMargin, true);
+    declareSharedParameters(s, kSiftCropMargin, true, kAsiftImageScale);
     return s;
   }
 

@@ -29,6 +29,7 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <open3d/geometry/KDTreeSearchParam.h>
@@ -302,12 +303,20 @@ void printRegistration(const std::vector<MethodFigures>& methods, std::size_t pa
 
 void compareFeatures(const std::vector<TruthFrame>& frames) {
   std::printf("\n== feature plugins: consecutive frame pairs, time and inliers (medians)\n");
-  std::printf("%-10s %9s %9s %9s %10s %10s\n", "plugin", "cpu ms", "wall ms", "inliers", "rot deg", "trans mm");
-  for (const std::string plugin : {"asift", "sift", "orb", "akaze"}) {
-    const auto host = hostOf(slot("features", plugin));
+  std::printf("%-34s %9s %9s %9s %10s %10s\n", "plugin", "cpu ms", "wall ms", "inliers", "rot deg", "trans mm");
+  const std::vector<std::pair<std::string, std::string>> variants = {
+      {"asift", ""},
+      {"asift", "image_scale: 1.0"},
+      {"asift", "max_tilt: 3"},
+      {"sift", ""},
+      {"orb", ""},
+      {"akaze", ""}};
+  for (const auto& [plugin, keys] : variants) {
+    const std::string label = keys.empty() ? plugin : plugin + " " + keys;
+    const auto host = hostOf("features: {plugin: " + plugin + (keys.empty() ? "" : ", " + keys) + "}\n");
     FeatureMatcher* matcher = instanceOf<FeatureMatcher>(host);
     if (matcher == nullptr) {
-      std::printf("%-10s not built\n", plugin.c_str());
+      std::printf("%-34s not built\n", label.c_str());
       continue;
     }
     std::vector<double> cpu, wall, inliers, rotation, translation;
@@ -322,7 +331,7 @@ void compareFeatures(const std::vector<TruthFrame>& frames) {
       rotation.push_back(test::rotationErrorDeg(g.T_previous_current, truth));
       translation.push_back(1e3 * test::translationError(g.T_previous_current, truth));
     }
-    std::printf("%-10s %9.2f %9.2f %9.0f %10.3f %10.2f\n", plugin.c_str(), median(cpu), median(wall), median(inliers),
+    std::printf("%-34s %9.2f %9.2f %9.0f %10.3f %10.2f\n", label.c_str(), median(cpu), median(wall), median(inliers),
                 median(rotation), median(translation));
   }
 }

@@ -100,6 +100,15 @@ TEST(QualityFigures, MatchTheLatticeAnalytically) {
   EXPECT_NEAR(figures.mean_knn_distance[centre], expected_mean, 1e-6);
   EXPECT_EQ(figures.neighbours_within[centre], within);
   EXPECT_EQ(within, 20);  // 4 at 1 mm, 4 at 1.41, 4 at 2, 8 at 2.24
+
+  // 7.5 mm holds more than K points: the count comes from a radius search,
+  // and the mean must still be that of the K nearest.
+  const auto dense = perception::computeQuality(cloud, 100, 0.0075);
+  int within_dense = 0;
+  for (const double d : offsets) within_dense += d <= 0.0075;
+  ASSERT_GT(within_dense, 100);
+  EXPECT_EQ(dense.neighbours_within[centre], within_dense);
+  EXPECT_NEAR(dense.mean_knn_distance[centre], expected_mean, 1e-6);
 }
 
 TEST(QualityFigures, HistogramsShowMisalignmentAndAreWrittenAsCsvAndSvg) {

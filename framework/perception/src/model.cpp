@@ -12,6 +12,7 @@
 #include <Eigen/Eigenvalues>
 
 #include <aom/errors.hpp>
+#include <aom/parallel.hpp>
 
 #include "aom/perception/model.hpp"
 #include "aom/perception/quality.hpp"
@@ -93,11 +94,12 @@ PointCloud smoothSurface(const PointCloud& cloud, double radius, int polynomial_
   tree.setInputCloud(points);
   PointCloud out = cloud;
   if (!out.hasNormals()) out.normals.assign(cloud.size(), Eigen::Vector3f::UnitZ());
-  std::vector<int> indices;
-  std::vector<float> squared;
   const double h2 = radius * radius / 4.0;  // Gaussian weight exp(-d² / h²), h = radius / 2
-  for (std::size_t i = 0; i < cloud.size(); ++i) {
-    if (tree.radiusSearch(points->at(i), radius, indices, squared) < 5) continue;
+  // Each point reads the input cloud only and writes its own output slot.
+  parallelFor(cloud.size(), [&](std::size_t i) {
+    thread_local std::vector<int> indices;
+    thread_local std::vector<float> squared;
+    if (tree.radiusSearch(points->at(i), radius, indices, squared) < 5) return;
     double total = 0;
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
     for (std::size_t k = 0; k < indices.size(); ++k) {
@@ -117,7 +119,7 @@ PointCloud smoothSurface(const PointCloud& cloud, double radius, int polynomial_
     out.xyz[i] = (p - normal.dot(p - mean) * normal).cast<float>();
     if (cloud.hasNormals() && normal.dot(cloud.normals[i].cast<double>()) < 0) normal = -normal;
     out.normals[i] = normal.cast<float>();
-  }
+  });
   return out;
 }
 
@@ -133,20 +135,26 @@ PointCloud removeStatisticalOutliers(const PointCloud& cloud, int neighbours, do
   return fromPcl(kept, cloud.hasColors(), cloud.hasNormals());
 }
 
-QualityFigures computeQuality(const PointCloud& cloud, int k, double radius) {
+QualityFigures computeQuality(const PointCloud& cloud, int k, double radius, std::size_t query_stride) {
   QualityFigures figures;
   figures.k = k;
   figures.radius = radius;
   if (int(cloud.size()) <= k) return figures;
+  query_stride = std::max<std::size_t>(1, query_stride);
   pcl::PointCloud<pcl::PointXYZ>::Ptr points(new pcl::PointCloud<pcl::PointXYZ>);
   for (const auto& p : cloud.xyz) points->push_back({p.x(), p.y(), p.z()});
   pcl::KdTreeFLANN<pcl::PointXYZ> tree;
   tree.setInputCloud(points);
-  std::vector<int> indices;
-  std::vector<float> squared;
-  figures.mean_knn_distance.reserve(cloud.size());
-  figures.neighbours_within.reserve(cloud.size());
-  for (const auto& p : *points) {
+  const std::size_t queries = (cloud.size() + query_stride - 1) / query_stride;
+  figures.mean_knn_distance.resize(queries);
+  figures.neighbours_within.resize(queries);
+  // K = 100 searches for every point: the loop's largest cost after the
+  // frames themselves (about 1.3 s a loop for 62 k points on one core). The
+  // searches only read the tree, so they run in parallel.
+  parallelFor(queries, [&](std::size_t i) {
+    thread_local std::vector<int> indices;
+    thread_local std::vector<float> squared;
+    const pcl::PointXYZ& p = (*points)[i * query_stride];
     tree.nearestKSearch(p, k + 1, indices, squared);  // the first is the point itself
     double sum = 0.0;
     int within = 0;
@@ -154,11 +162,12 @@ QualityFigures computeQuality(const PointCloud& cloud, int k, double radius) {
       sum += std::sqrt(double(squared[j]));
       within += std::sqrt(double(squared[j])) <= radius;
     }
-    // Beyond K neighbours, count the rest of the radius with a radius search.
+    figures.mean_knn_distance[i] = sum / double(squared.size() - 1);
+    // Beyond K neighbours, count the rest of the radius with a radius search
+    // (after the mean: the search reuses `squared`).
     if (within == k) within = tree.radiusSearch(p, radius, indices, squared) - 1;
-    figures.mean_knn_distance.push_back(sum / double(squared.size() - 1));
-    figures.neighbours_within.push_back(within);
-  }
+    figures.neighbours_within[i] = within;
+  });
   return figures;
 }
 

@@ -27,6 +27,21 @@ using Clock = std::chrono::steady_clock;
 
 double seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
 
+/// Adds the time of its scope to one entry of the framework's phase times.
+class PhaseTimer {
+ public:
+  PhaseTimer(std::map<std::string, double>& phases, const char* name)
+      : phases_(phases), name_(name), started_(Clock::now()) {}
+  ~PhaseTimer() { phases_[name_] += seconds(started_); }
+  PhaseTimer(const PhaseTimer&) = delete;
+  PhaseTimer& operator=(const PhaseTimer&) = delete;
+
+ private:
+  std::map<std::string, double>& phases_;
+  const char* name_;
+  Clock::time_point started_;
+};
+
 /// Rotation of a motion about the table normal, degrees.
 double yawDeg(const Pose3& motion) {
   const Eigen::Matrix3d& R = motion.linear();
@@ -89,8 +104,12 @@ class Pipeline::Impl {
     if (!stopped_) runLoops();
     Result result = result_;
     result.loops = loops_;
-    result.model_M = perception::smoothSurface(model_M_, s_.model_smoothing_radius);
+    {
+      const PhaseTimer timer(phases_, "smoothing");
+      result.model_M = perception::smoothSurface(model_M_, s_.model_smoothing_radius);
+    }
     finishModel(result);
+    result.framework_seconds = phases_;
     log_.info("done in " + fixed(seconds(start_), 1) + " s: " + result.stop_reason);
     return result;
   }
@@ -152,7 +171,8 @@ class Pipeline::Impl {
     throw Error("the object is lost: three captures in a row found no object on the table");
   }
 
-  FrameRecord frameOf(const Capture& c, int loop, int index) const {
+  FrameRecord frameOf(const Capture& c, int loop, int index) {
+    const PhaseTimer timer(phases_, "frame");
     FrameRecord f;
     f.loop = loop;
     f.index = index;
@@ -306,6 +326,7 @@ class Pipeline::Impl {
   }
 
   void writeQuality(const LoopRecord& record) {
+    const PhaseTimer timer(phases_, "quality");
     std::vector<PointCloud> before, after;
     for (const auto& f : record.frames) {
       before.push_back(perception::transformed(f.object_W, f.T_L_odometry));
@@ -319,7 +340,11 @@ class Pipeline::Impl {
   void mergeLoop(LoopRecord& record, const Pose3& prior_T_M_L) {
     std::vector<PointCloud> clouds;
     for (const auto& f : record.frames) clouds.push_back(perception::transformed(f.object_W, f.T_L));
-    PointCloud partial = perception::removeStatisticalOutliers(perception::fuseVoxelGrid(clouds, s_.model_voxel));
+    PointCloud partial;
+    {
+      const PhaseTimer timer(phases_, "merge");
+      partial = perception::removeStatisticalOutliers(perception::fuseVoxelGrid(clouds, s_.model_voxel));
+    }
     if (record.loop == 0) {
       record.T_M_L = Pose3::Identity();
       model_M_ = std::move(partial);
@@ -337,6 +362,7 @@ class Pipeline::Impl {
               fixed(r.registration.fitness, 2) + (r.used_global ? " (global registration fallback)" : "") +
               (r.succeeded ? "" : " - below inter_loop_min_fitness, kept anyway"));
     levelOnTable(record);
+    const PhaseTimer timer(phases_, "merge");
     model_M_ = perception::removeStatisticalOutliers(
         perception::fuseVoxelGrid({model_M_, perception::transformed(partial, record.T_M_L)}, s_.model_voxel));
     ++model_merges_;
@@ -381,11 +407,13 @@ class Pipeline::Impl {
     planning::ObbOptions obb_options;
     obb_options.method = s_.obb_method;
     record.obb = planning::computeObb(model_W, obb_options);
+    std::optional<PhaseTimer> timer(std::in_place, phases_, "voxel_map");
     planning::VoxelMap map = buildMap(record, result.T_W_M);
     record.map_dims = map.dims();
     record.counts = map.counts();
     result.ocplane_fraction = double(record.counts.ocplane) / double(std::max<std::int64_t>(1, record.counts.total()));
     outputs_.writeMap(record.loop, map);
+    timer.emplace(phases_, "candidates");
 
     planning::PlanningScene scene;
     scene.model_W = &model_W;
@@ -400,6 +428,7 @@ class Pipeline::Impl {
     record.candidates = planning::evaluateCandidates(
         scene, {p_.grasp, p_.stability, p_.scorer, p_.arm->motionCost()}, candidates);
     outputs_.writeTasks(record.loop, record.candidates);
+    timer.reset();
     const planning::TerminationDecision decision =
         planning::decideTermination(record.candidates, record.counts, record.loop + 1, s_.termination);
     const int best = planning::bestCandidate(record.candidates);
@@ -499,6 +528,7 @@ class Pipeline::Impl {
   /// Everything the loops need to go on, after the step just done.
   void checkpoint() {
     if (!checkpoints_.enabled) return;
+    const PhaseTimer timer(phases_, "checkpoint");
     const auto started = Clock::now();
     StateWriter out;
     out.put(loop_);
@@ -592,6 +622,7 @@ class Pipeline::Impl {
   int loop_ = 0;                          ///< the loop being recorded, or the next one
   Pose3 prior_T_M_L_ = Pose3::Identity(); ///< expected pose of the next loop's frame in the model
   std::optional<LoopInProgress> current_;
+  std::map<std::string, double> phases_;  ///< framework time outside plugin calls, this process (Result::framework_seconds)
   bool stopped_ = false;                  ///< the loops are over; only the final model is left
   Result result_;                         ///< complete, stop_reason, T_W_M, ocplane_fraction
   std::vector<LoopRecord> loops_;

@@ -11,13 +11,17 @@
 namespace aom::perception {
 
 struct QualityFigures {
-  std::vector<double> mean_knn_distance;  ///< per point, metres
-  std::vector<int> neighbours_within;     ///< per point, excluding itself
+  std::vector<double> mean_knn_distance;  ///< per queried point, metres
+  std::vector<int> neighbours_within;     ///< per queried point, excluding itself
   int k = 100;
   double radius = 0.003;
 };
 
-QualityFigures computeQuality(const PointCloud& cloud, int k = 100, double radius = 0.003);
+/// K-nearest mean distance and neighbours within `radius` of every
+/// `query_stride`-th point of `cloud`, its neighbours sought among all of
+/// `cloud` (a stride samples the same distribution with fewer searches).
+QualityFigures computeQuality(const PointCloud& cloud, int k = 100, double radius = 0.003,
+                              std::size_t query_stride = 1);
 
 struct Histogram {
   double lo = 0.0, hi = 1.0;

@@ -5,6 +5,7 @@
 // change) until nothing new can be seen. No ground truth reaches it: an
 // Observer on the host side may look at the world when a frame is taken.
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -115,6 +116,10 @@ struct Result {
   Pose3 T_W_M = Pose3::Identity();  ///< where the model frame is in the table frame at the end
   std::optional<TriangleMesh> mesh;
   double ocplane_fraction = 0.0;    ///< ocplane voxels / all voxels of the last map
+  /// Seconds of the framework's own work by phase (frame, checkpoint, quality,
+  /// merge, voxel_map, candidates, smoothing), outside the plugin calls, in
+  /// this process only (a resumed run counts from the resume).
+  std::map<std::string, double> framework_seconds;
 };
 
 /// One arm action as the pipeline asked for it and as the arm answered

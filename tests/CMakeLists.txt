@@ -43,7 +43,9 @@ aom_test(aom_unit_tests SOURCES
   unit/config_tree_test.cpp
   unit/config_record_test.cpp
   unit/param_check_test.cpp
-  unit/sdk_types_test.cpp)
+  unit/sdk_types_test.cpp
+  unit/parallel_test.cpp)
+target_link_libraries(aom_unit_tests PRIVATE aom_parallel)
 
 aom_test(aom_integration_tests DEPENDS aom aom_fixtures ${broken_targets} SOURCES
   integration/test_support.cpp

@@ -92,6 +92,23 @@ TEST(CgalPoisson, BoxIsClosedOnTheSurfaceWithItsVolume) {
   }
 }
 
+// input_cell thins the input (one point per 2 mm cell): the milk box sampled
+// every 1.5 mm (~50 k points, like a fused model) still gives a closed box on
+// its surface with its volume.
+TEST(CgalPoisson, AThinnedDenseBoxIsStillClosedOnTheSurfaceWithItsVolume) {
+  const PointCloud dense = boxGrid(kBox, 0.0015f);
+  const TriangleMesh mesh = reconstruct("cgal_poisson", dense, ", input_cell: 0.003");
+  EXPECT_EQ(openEdges(mesh), 0u);
+  PointCloud vertices;
+  vertices.xyz = mesh.vertices;
+  const auto metrics = evaluation::compareToTruth(vertices, boxMesh(kBox), {1.0}, 0.004);
+  EXPECT_LT(metrics.accuracy_mean_mm, 1.0);
+  const double truth = double(kBox.x()) * kBox.y() * kBox.z();
+  EXPECT_NEAR(volume(mesh) / truth, 1.0, 0.03);
+  std::cout << "[ figures  ] box of " << dense.size() << " points, input_cell 3 mm: mean vertex distance "
+            << metrics.accuracy_mean_mm << " mm, volume ratio " << volume(mesh) / truth << "\n";
+}
+
 // Only the upper half seen (a single view): Poisson would close it with a
 // bulge centimetres below the equator; the default trimming removes that.
 TEST(CgalPoisson, AnUnseenSideIsTrimmedNotInvented) {

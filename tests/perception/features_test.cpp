@@ -11,6 +11,7 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -227,6 +228,22 @@ TEST(AsiftFeatures, ReusingTheFeaturesOfASharedFrameChangesNothing) {
   EXPECT_EQ(reused.guess.inliers, anew.guess.inliers);
   EXPECT_EQ(reused.guess.T_previous_current.matrix(), anew.guess.T_previous_current.matrix());
   expectGoodMotion(reused.guess, truth, 20);
+}
+
+// image_scale detects in a shrunk crop and maps the keypoints back: a wrong
+// mapping would look depth up at the wrong pixels and give 3-D pairs that are
+// not the same object point. asift defaults to 0.5, sift to 1.0; each is run
+// at the other's scale here.
+TEST(FeatureImageScale, KeypointsFromAShrunkCropLieOnTheirFullSizePixels) {
+  const Pose3 truth = trueMotion(milkBoxAt(0), milkBoxAt(15));
+  for (const auto& [plugin, scale] : {std::pair<std::string, std::string>{"sift", "0.5"}, {"asift", "1.0"}}) {
+    SCOPED_TRACE(plugin + " at image_scale " + scale);
+    PluginHost host(configOf(plugin, "image_scale: " + scale));
+    const InitialGuess guess =
+        host.get<FeatureMatcher>().estimate(milkBoxAt(0).frame, milkBoxAt(0).mask, milkBoxAt(15).frame, milkBoxAt(15).mask);
+    expectGoodMotion(guess, truth, 20);
+    for (const auto& [p, c] : guess.inlier_pairs) EXPECT_LT((truth * c.cast<double>() - p.cast<double>()).norm(), 0.02);
+  }
 }
 
 TEST(OrbFeatures, FramesFortyDegreesApartAreRightOrFlagged) {

@@ -14,3 +14,15 @@ push_planner:
   push_height: 0.025
   edge_inset: 0.01
   push_distance: 0.02
+  # Drift-correction pushes turned it back 8-15 deg at a time (loop 1 seed 7: 50 frames for 403 deg, wiggling
+  # at 142-175 and 325-345 deg). Preferring a longer-lever side (0.6 -> 0.9) gives 41 frames for 405 deg. With
+  # pose_graph and the 9 mm smoothing below, F at 3 mm seeds 7/3/1: 0.971/0.935/0.937 (default here 0.940/0.650/0.904).
+  min_lever_ratio: 0.9
+loop_optimizer:
+  # virtual_mate left loop 1's yaw up to 10.8 deg off mid-loop (mean 5.7) with a 3.5 deg closure error; pose_graph
+  # 4.4 deg (mean 1.7), closure 3.5 -> 0.08 deg; precision at 3 mm 0.929 -> 0.959 (seed 7), 0.911 -> 0.948 (seed 1).
+  plugin: pose_graph
+pipeline:
+  # 6 -> 9 mm: precision at 3 mm 0.957 -> 0.975, accuracy 1.18 -> 1.07 mm, completeness 0.968 -> 0.967 (seed 7, with
+  # the two changes above); seeds 3/1 F 0.927 -> 0.935, 0.924 -> 0.937.
+  model_smoothing_radius: 0.009

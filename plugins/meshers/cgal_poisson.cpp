@@ -11,14 +11,17 @@
 // removed: the mesh is then open there rather than wrong. A cloud covering
 // the object stays closed (its vertices lie within a spacing of the points);
 // trim_distance 0 always keeps the closed surface.
+#include <array>
 #include <cmath>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/IO/facets_in_complex_2_to_triangle_mesh.h>
 #include <CGAL/Implicit_surface_3.h>
 #include <CGAL/Poisson_reconstruction_function.h>
+#include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
+#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/Surface_mesh_default_triangulation_3.h>
 #include <CGAL/compute_average_spacing.h>
@@ -92,13 +95,24 @@ class CgalPoisson final : public Mesher {
 
   TriangleMesh doReconstruct(const PointCloud& cloud) override {
     seedCgalRandom(context());
-    std::vector<PointNormal> points = orientedPoints(cloud);
+    const std::vector<PointNormal> points = orientedPoints(cloud);
     // The spacing of the whole cloud sets the output's resolution, so that
     // thinning the input only makes the implicit function cheaper.
     const double spacing = CGAL::compute_average_spacing<CGAL::Sequential_tag>(
                                points, 6, CGAL::parameters::point_map(PointMap())) * settings_.spacing_factor;
-    if (settings_.input_cell > 0.0) thin(points);
-    Mesh mesh = poisson(points, spacing);
+    Mesh mesh;
+    if (settings_.input_cell > 0.0) {
+      mesh = poisson(thinned(points), spacing);
+      // Seen on a one-loop mustard bottle model (open bottom): 13.9 k thinned
+      // points gave no level set where all 22.8 k did.
+      if (mesh.number_of_faces() == 0)
+        log().debug("cgal_poisson: no surface from the points thinned to input_cell cells; using all " +
+                    std::to_string(points.size()) + " points");
+    }
+    if (mesh.number_of_faces() == 0) mesh = poisson(points, spacing);
+    if (mesh.number_of_faces() == 0)
+      throw Error(detail::who(context()) + ": the Poisson level set has no surface inside the bounds (" +
+                  std::to_string(points.size()) + " points); the cloud may be too sparse or flat to enclose a volume");
     TriangleMesh out = toMesh(mesh);
     if (signedVolume(out) < 0.0)  // inward normals (MST's guess) wind the faces inwards
       for (auto& f : out.faces) std::swap(f[1], f[2]);
@@ -141,11 +155,12 @@ class CgalPoisson final : public Mesher {
     requirePoints(points.size(), points.size() + dropped, kMinPoints, context(), "points with oriented normals");
   }
 
-  void thin(std::vector<PointNormal>& points) const {
+  std::vector<PointNormal> thinned(std::vector<PointNormal> points) const {
     const std::size_t before = points.size();
     points.erase(CGAL::grid_simplify_point_set(points, settings_.input_cell, CGAL::parameters::point_map(PointMap())),
                  points.end());
     requirePoints(points.size(), before, kMinPoints, context(), "Poisson reconstruction after input_cell thinning");
+    return points;
   }
 
   void trim(TriangleMesh& mesh, const std::vector<Nearest>& nearest) const {
@@ -174,11 +189,34 @@ class CgalPoisson final : public Mesher {
     Tr triangulation;
     C2t3 complex(triangulation);
     CGAL::make_surface_mesh(complex, surface, criteria, CGAL::Manifold_tag());
+    return surfaceFacets(complex);  // empty when the level set has no surface inside the bounds
+  }
+
+  // The surface's facets as a polygon soup, oriented and stitched by PMP.
+  // CGAL's facets_in_complex_2_to_triangle_mesh walks the finite facets until
+  // it has oriented as many as the complex holds, and ran past their end
+  // (SIGSEGV) on the mustard bottle's one-loop model thinned to 2 mm cells;
+  // orient_polygon_soup also copes with facets it cannot orient consistently.
+  static Mesh surfaceFacets(const C2t3& complex) {
+    const Tr& tr = complex.triangulation();
+    std::vector<K::Point_3> points;
+    std::vector<std::array<std::size_t, 3>> faces;
+    std::unordered_map<Tr::Vertex_handle, std::size_t> index;
+    const auto indexOf = [&](Tr::Vertex_handle v) {
+      const auto [at, added] = index.emplace(v, points.size());
+      if (added) points.push_back(v->point());
+      return at->second;
+    };
+    for (auto f = tr.finite_facets_begin(); f != tr.finite_facets_end(); ++f) {
+      if (!f->first->is_facet_on_surface(f->second)) continue;
+      std::array<std::size_t, 3> face{};
+      for (int k = 0; k < 3; ++k) face[std::size_t(k)] = indexOf(f->first->vertex(tr.vertex_triple_index(f->second, k)));
+      faces.push_back(face);
+    }
     Mesh mesh;
-    if (triangulation.number_of_vertices() > 0) CGAL::facets_in_complex_2_to_triangle_mesh(complex, mesh);
-    if (mesh.number_of_faces() == 0)
-      throw Error(detail::who(context()) + ": the Poisson level set has no surface inside the bounds (" +
-                  std::to_string(points.size()) + " points); the cloud may be too sparse or flat to enclose a volume");
+    if (faces.empty()) return mesh;
+    CGAL::Polygon_mesh_processing::orient_polygon_soup(points, faces);
+    CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(points, faces, mesh);
     return mesh;
   }
 

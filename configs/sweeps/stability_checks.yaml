@@ -10,6 +10,9 @@ variants:
   - label: obb_center            # default.yaml
   - label: support_polygon
     set: {stability_checker.plugin: support_polygon}
+# spray_bottle's cells fail at the first push with default.yaml's arm: it is 262 mm tall, and the
+# free-space move down to safe_height (0.2 m) would knock it over; the arm refuses that push by name.
+# configs/spray_bottle.yaml (safe_height 0.32 m) is the job for that object on its own.
 objects: [milk_box_blue, soup_can, spray_bottle]
 seeds: {from: 1, to: 3}
 time_limit: 20m

@@ -53,7 +53,7 @@ std::pair<long, long> plyElementCounts(const fs::path& file) {
 nlohmann::json metricsWithoutTimes(const fs::path& run) {
   nlohmann::json metrics;
   std::ifstream(run / "metrics.json") >> metrics;
-  for (const char* key : {"wall_s", "compute_s", "stage_seconds"}) metrics.erase(key);
+  for (const char* key : {"wall_s", "compute_s", "stage_seconds", "framework_seconds"}) metrics.erase(key);
   return metrics;
 }
 

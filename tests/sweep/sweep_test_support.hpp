@@ -41,9 +41,9 @@ inline std::vector<CsvRow> readCsv(const std::filesystem::path& path) {
 }
 
 /// Columns that measure time (or count attempts) and so differ between two
-/// runs of the same sweep: wall and compute seconds, per-stage seconds.
+/// runs of the same sweep: wall and compute seconds, per-stage and per-phase seconds.
 inline bool isTimingColumn(const std::string& name) {
-  static const std::regex timing("(.*_s|stage_seconds\\..*|attempt)");
+  static const std::regex timing("(.*_s|(stage|framework)_seconds\\..*|attempt)");
   return std::regex_match(name, timing);
 }
 

@@ -193,10 +193,10 @@ class CgalPoisson final : public Mesher {
   }
 
   // The surface's facets as a polygon soup, oriented and stitched by PMP.
-  // CGAL's facets_in_complex_2_to_triangle_mesh walks the finite facets until
-  // it has oriented as many as the complex holds, and ran past their end
-  // (SIGSEGV) on the mustard bottle's one-loop model thinned to 2 mm cells;
-  // orient_polygon_soup also copes with facets it cannot orient consistently.
+  // CGAL's facets_in_complex_2_to_triangle_mesh looks for the topmost of the
+  // facets it oriented even when there are none: SIGSEGV on the mustard
+  // bottle's one-loop model thinned to 2 mm cells, whose level set had no
+  // surface. orient_polygon_soup also copes with facets it cannot orient.
   static Mesh surfaceFacets(const C2t3& complex) {
     const Tr& tr = complex.triangulation();
     std::vector<K::Point_3> points;

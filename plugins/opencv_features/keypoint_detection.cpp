@@ -117,8 +117,10 @@ FrameFeatures detectFeatures(cv::Feature2D& detector, const cv::Mat& grey, const
   const cv::Rect roi =
       crop_margin >= 0 ? grownBoundingBox(mask, crop_margin, min_side) : cv::Rect(0, 0, grey.cols, grey.rows);
   // Copies, not views: a detector may then not read pixels outside the crop.
-  cv::Mat image = grey(roi).clone(), image_mask = mask(roi).clone();
-  if (image_scale != 1.0) {
+  cv::Mat image, image_mask;
+  if (image_scale == 1.0) {
+    image = grey(roi).clone(), image_mask = mask(roi).clone();
+  } else {
     cv::resize(grey(roi), image, cv::Size(), image_scale, image_scale, cv::INTER_AREA);
     cv::resize(mask(roi), image_mask, image.size(), 0.0, 0.0, cv::INTER_NEAREST);
   }

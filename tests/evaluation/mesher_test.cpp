@@ -77,27 +77,9 @@ TEST(CgalPoisson, SphereIsClosedOnTheSurfaceWithItsVolumeAndColours) {
             << volume(mesh) / truth << "\n";
 }
 
-TEST(CgalPoisson, BoxIsClosedOnTheSurfaceWithItsVolume) {
-  for (const std::string trim : {"", ", trim_distance: 0"}) {
-    const TriangleMesh mesh = reconstruct("cgal_poisson", boxGrid(kBox, 0.004f), trim);
-    EXPECT_EQ(openEdges(mesh), 0u);
-    PointCloud vertices;
-    vertices.xyz = mesh.vertices;
-    const auto metrics = evaluation::compareToTruth(vertices, boxMesh(kBox), {1.0}, 0.004);
-    EXPECT_LT(metrics.accuracy_mean_mm, 1.0);
-    const double truth = double(kBox.x()) * kBox.y() * kBox.z();
-    EXPECT_NEAR(volume(mesh) / truth, 1.0, 0.03);
-    std::cout << "[ figures  ] box" << trim << ": mean vertex distance " << metrics.accuracy_mean_mm << " mm, p95 "
-              << metrics.accuracy_p95_mm << " mm, volume ratio " << volume(mesh) / truth << "\n";
-  }
-}
-
-// input_cell thins the input (one point per 2 mm cell): the milk box sampled
-// every 1.5 mm (~50 k points, like a fused model) still gives a closed box on
-// its surface with its volume.
-TEST(CgalPoisson, AThinnedDenseBoxIsStillClosedOnTheSurfaceWithItsVolume) {
-  const PointCloud dense = boxGrid(kBox, 0.0015f);
-  const TriangleMesh mesh = reconstruct("cgal_poisson", dense, ", input_cell: 0.003");
+/// A closed mesh on the surface of the kBox box (mean vertex distance below
+/// 1 mm) with the box's volume within 3 %; prints the figures under `label`.
+void expectClosedBoxWithItsVolume(const TriangleMesh& mesh, const std::string& label) {
   EXPECT_EQ(openEdges(mesh), 0u);
   PointCloud vertices;
   vertices.xyz = mesh.vertices;
@@ -105,8 +87,22 @@ TEST(CgalPoisson, AThinnedDenseBoxIsStillClosedOnTheSurfaceWithItsVolume) {
   EXPECT_LT(metrics.accuracy_mean_mm, 1.0);
   const double truth = double(kBox.x()) * kBox.y() * kBox.z();
   EXPECT_NEAR(volume(mesh) / truth, 1.0, 0.03);
-  std::cout << "[ figures  ] box of " << dense.size() << " points, input_cell 3 mm: mean vertex distance "
-            << metrics.accuracy_mean_mm << " mm, volume ratio " << volume(mesh) / truth << "\n";
+  std::cout << "[ figures  ] " << label << ": mean vertex distance " << metrics.accuracy_mean_mm << " mm, p95 "
+            << metrics.accuracy_p95_mm << " mm, volume ratio " << volume(mesh) / truth << "\n";
+}
+
+TEST(CgalPoisson, BoxIsClosedOnTheSurfaceWithItsVolume) {
+  for (const std::string trim : {"", ", trim_distance: 0"})
+    expectClosedBoxWithItsVolume(reconstruct("cgal_poisson", boxGrid(kBox, 0.004f), trim), "box" + trim);
+}
+
+// input_cell thins the input (one point per 3 mm cell): the milk box sampled
+// every 1.5 mm (~70 k points, like a fused model) still gives a closed box on
+// its surface with its volume.
+TEST(CgalPoisson, AThinnedDenseBoxIsStillClosedOnTheSurfaceWithItsVolume) {
+  const PointCloud dense = boxGrid(kBox, 0.0015f);
+  expectClosedBoxWithItsVolume(reconstruct("cgal_poisson", dense, ", input_cell: 0.003"),
+                               "box of " + std::to_string(dense.size()) + " points, input_cell 3 mm");
 }
 
 // Only the upper half seen (a single view): Poisson would close it with a

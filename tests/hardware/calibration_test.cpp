@@ -75,23 +75,35 @@ Pose3 calibrate(const std::string& arguments, const fs::path& out, std::string* 
   return recording::readCameraFile(out.string()).T_W_C;
 }
 
+/// Where the simulated camera is put: metres from the table centre, degrees
+/// above the table, degrees about it.
+struct Placement {
+  double distance, elevation, azimuth;
+};
+
+/// `aom calibrate ARGUMENTS` with the simulated camera at `p`, expected within
+/// 2 mm and 0.3 deg of the pose the world put it at; returns the written file.
+fs::path expectCalibratedWithin2MmAnd03Degrees(const std::string& arguments, const Placement& p,
+                                               const fs::path& folder, const std::string& what) {
+  std::ostringstream settings;
+  settings << arguments << " --set camera.distance=" << p.distance << " --set camera.elevation_deg=" << p.elevation
+           << " --set camera.azimuth_deg=" << p.azimuth;
+  std::string log;
+  const fs::path out = folder / ("camera_" + std::to_string(int(p.azimuth)) + ".yaml");
+  const Pose3 found = calibrate(settings.str(), out, &log);
+  const PoseError error = errorBetween(simCameraPose(p.distance, p.elevation, p.azimuth), found);
+  std::cout << what << ", camera at " << p.distance << " m, " << p.elevation << " deg up, azimuth " << p.azimuth
+            << " deg: recovered within " << error.mm << " mm and " << error.deg << " deg\n";
+  EXPECT_LT(error.mm, 2.0) << log;
+  EXPECT_LT(error.deg, 0.3) << log;
+  return out;
+}
+
 TEST(Calibration, TheSimulatedCameraIsFoundWithin2MmAnd03DegreesOfTheTruth) {
   TempFolder folder("calibrate_sim");
-  struct Placement {
-    double distance, elevation, azimuth;
-  };
   for (const Placement& p : {Placement{0.8, 35, 180}, Placement{0.9, 45, 160}, Placement{0.7, 28, 195}}) {
-    std::ostringstream settings;
-    settings << "tests/hardware/configs/calibrate_sim.yaml --set camera.distance=" << p.distance
-             << " --set camera.elevation_deg=" << p.elevation << " --set camera.azimuth_deg=" << p.azimuth;
-    std::string log;
-    const fs::path out = folder.path() / ("camera_" + std::to_string(int(p.azimuth)) + ".yaml");
-    const Pose3 found = calibrate(settings.str(), out, &log);
-    const PoseError error = errorBetween(simCameraPose(p.distance, p.elevation, p.azimuth), found);
-    std::cout << "camera at " << p.distance << " m, " << p.elevation << " deg up, azimuth " << p.azimuth
-              << " deg: recovered within " << error.mm << " mm and " << error.deg << " deg\n";
-    EXPECT_LT(error.mm, 2.0) << log;
-    EXPECT_LT(error.deg, 0.3) << log;
+    const fs::path out = expectCalibratedWithin2MmAnd03Degrees("tests/hardware/configs/calibrate_sim.yaml", p,
+                                                               folder.path(), "board");
     const recording::CameraFile file = recording::readCameraFile(out.string());
     ASSERT_TRUE(file.intrinsics);
     EXPECT_EQ(file.intrinsics->width, 640);
@@ -103,23 +115,10 @@ TEST(Calibration, TheSimulatedCameraIsFoundWithin2MmAnd03DegreesOfTheTruth) {
 // sheet method: the whole path a lab without a printed board takes.
 TEST(Calibration, TheSimulatedWorldsLandmarkSheetsGiveTheCameraWithin2MmAnd03Degrees) {
   TempFolder folder("calibrate_sim_sheets");
-  struct Placement {
-    double distance, elevation, azimuth;
-  };
-  for (const Placement& p : {Placement{0.8, 35, 180}, Placement{0.95, 45, 165}}) {
-    std::ostringstream settings;
-    settings << "tests/hardware/configs/calibrate_sim_sheets.yaml --sheets configs/boards/landmark_sheets.yaml"
-             << " --set camera.distance=" << p.distance << " --set camera.elevation_deg=" << p.elevation
-             << " --set camera.azimuth_deg=" << p.azimuth;
-    std::string log;
-    const fs::path out = folder.path() / ("camera_" + std::to_string(int(p.azimuth)) + ".yaml");
-    const Pose3 found = calibrate(settings.str(), out, &log);
-    const PoseError error = errorBetween(simCameraPose(p.distance, p.elevation, p.azimuth), found);
-    std::cout << "sheets, camera at " << p.distance << " m, " << p.elevation << " deg up, azimuth " << p.azimuth
-              << " deg: recovered within " << error.mm << " mm and " << error.deg << " deg\n";
-    EXPECT_LT(error.mm, 2.0) << log;
-    EXPECT_LT(error.deg, 0.3) << log;
-  }
+  for (const Placement& p : {Placement{0.8, 35, 180}, Placement{0.95, 45, 165}})
+    expectCalibratedWithin2MmAnd03Degrees(
+        "tests/hardware/configs/calibrate_sim_sheets.yaml --sheets configs/boards/landmark_sheets.yaml", p,
+        folder.path(), "sheets");
 }
 
 TEST(Calibration, LandmarkSheetsThatAreNotFivePerSheetAreANamedError) {

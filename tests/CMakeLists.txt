@@ -107,6 +107,11 @@ if(TARGET aom_sim_core)
   endforeach()
   if(TARGET aom_perception)
     target_link_libraries(aom_perception_tests PRIVATE aom_perception)
+    # model_test compares the parallel outlier filter with PCL's own.
+    find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree search filters)
+    target_include_directories(aom_perception_tests SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+    target_compile_definitions(aom_perception_tests PRIVATE ${PCL_DEFINITIONS})
+    target_link_libraries(aom_perception_tests PRIVATE ${PCL_LIBRARIES})
   endif()
 endif()
 

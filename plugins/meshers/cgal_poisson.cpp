@@ -55,7 +55,7 @@ struct Settings {
   int neighbours = 18;
   bool use_input_normals = true;
   double trim_distance = 0.01;
-  double input_cell = 0.002;
+  double input_cell = 0.003;
 };
 
 class CgalPoisson final : public Mesher {
@@ -76,10 +76,13 @@ class CgalPoisson final : public Mesher {
     s.flag("use_input_normals", true, "use the cloud's normals when it has them (else always estimate)");
     s.real("trim_distance", 0.01, "m", "remove faces with a vertex farther than this from every point (invented surface); 0 keeps all")
         .range(0.0, 1.0);
-    // 2 mm: the default run's 127 k-point model (1.4 mm spacing) becomes 71 k
-    // points and meshing takes 5 s instead of 11 s (3808 instead of 10990
-    // vertices: the implicit function of fewer points is smoother).
-    s.real("input_cell", 0.002, "m",
+    // The Delaunay refinement of the input points is most of the time (the
+    // conjugate gradient converges early; the surface mesher is ~20 %). The
+    // default run's 127 k-point model (1.4 mm spacing) took 11 s unthinned;
+    // aom-bench-mesher on it: 2 mm cells 4.1 s, 3 mm 3.0 s, 4 mm 1.6 s, with
+    // the points' mean distance to the mesh 0.84, 0.86 and 1.04 mm and every
+    // face within 2 mm of a point: 3 mm costs nothing measurable.
+    s.real("input_cell", 0.003, "m",
            "keep one point per cell of this size before reconstructing (CGAL grid_simplify_point_set); the "
            "output's resolution still follows the whole cloud's spacing; 0 keeps all")
         .range(0.0, 0.05);

@@ -46,3 +46,15 @@ if(TARGET aom_planning)
     endif()
   endforeach()
 endif()
+
+# aom-bench-mesher MODEL_PLY: the meshers and cgal_poisson's speed keys on
+# one model (a run folder's model.ply), with times as ratios of the default.
+if(TARGET aom_evaluation)
+  add_executable(aom-bench-mesher mesher_bench.cpp)
+  target_include_directories(aom-bench-mesher PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+  target_compile_definitions(aom-bench-mesher PRIVATE AOM_PLUGIN_DIR="${AOM_PLUGIN_OUTPUT_DIRECTORY}")
+  target_link_libraries(aom-bench-mesher PRIVATE aom_evaluation aom::framework)
+  if(TARGET aom_meshers)
+    add_dependencies(aom-bench-mesher aom_meshers)
+  endif()
+endif()

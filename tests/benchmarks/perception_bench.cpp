@@ -306,8 +306,9 @@ void compareFeatures(const std::vector<TruthFrame>& frames) {
   std::printf("%-34s %9s %9s %9s %10s %10s\n", "plugin", "cpu ms", "wall ms", "inliers", "rot deg", "trans mm");
   const std::vector<std::pair<std::string, std::string>> variants = {
       {"asift", ""},
+      {"asift", "max_tilt: 5"},
       {"asift", "image_scale: 1.0"},
-      {"asift", "max_tilt: 3"},
+      {"asift", "image_scale: 0.35"},
       {"sift", ""},
       {"orb", ""},
       {"akaze", ""}};

@@ -5,6 +5,8 @@
 #include <random>
 
 #include <gtest/gtest.h>
+#include <pcl/filters/statistical_outlier_removal.h>
+#include <pcl/point_types.h>
 
 #include <aom/registration.hpp>
 
@@ -48,6 +50,36 @@ TEST(ModelFusion, StatisticalOutlierRemovalDropsStrayPoints) {
   const PointCloud kept = perception::removeStatisticalOutliers(cloud, 20, 2.0);
   for (const auto& p : kept.xyz) EXPECT_LT(p.z(), 0.01f);
   EXPECT_GE(kept.size(), 1600u * 98 / 100);
+}
+
+// The parallel filter is PCL's rule for rule: the same points survive, in
+// the same order, on a noisy sphere with strays around it.
+TEST(ModelFusion, StatisticalOutlierRemovalKeepsExactlyWhatPclKeeps) {
+  std::mt19937 rng(5);
+  std::normal_distribution<float> noise(0.0f, 0.001f);
+  std::uniform_real_distribution<float> stray(-0.1f, 0.1f);
+  PointCloud cloud;
+  for (int i = 0; i < 30000; ++i) {
+    const Eigen::Vector3f d = Eigen::Vector3f(noise(rng), noise(rng), noise(rng)).normalized();
+    cloud.xyz.push_back(d * (0.05f + noise(rng)));
+  }
+  for (int i = 0; i < 300; ++i) cloud.xyz.push_back({stray(rng), stray(rng), stray(rng)});
+  cloud.rgb.assign(cloud.size(), {1, 2, 3});
+  for (const auto& [neighbours, ratio] : {std::pair{20, 2.0}, std::pair{50, 1.0}, std::pair{8, 0.5}}) {
+    pcl::PointCloud<pcl::PointXYZ>::Ptr points(new pcl::PointCloud<pcl::PointXYZ>);
+    for (const auto& p : cloud.xyz) points->push_back({p.x(), p.y(), p.z()});
+    pcl::StatisticalOutlierRemoval<pcl::PointXYZ> filter;
+    filter.setInputCloud(points);
+    filter.setMeanK(neighbours);
+    filter.setStddevMulThresh(ratio);
+    pcl::Indices pcl_kept;
+    filter.filter(pcl_kept);
+    const PointCloud kept = perception::removeStatisticalOutliers(cloud, neighbours, ratio);
+    ASSERT_EQ(kept.size(), pcl_kept.size()) << neighbours << " neighbours, ratio " << ratio;
+    for (std::size_t i = 0; i < kept.size(); ++i) ASSERT_EQ(kept.xyz[i], cloud.xyz[std::size_t(pcl_kept[i])]) << i;
+    EXPECT_EQ(kept.rgb.size(), kept.size());
+    EXPECT_LT(kept.size(), cloud.size() - 200) << "most strays are dropped";
+  }
 }
 
 // Depth noise of 1 mm on a plane and on a sphere (r = 5 cm), 1.5 mm apart:

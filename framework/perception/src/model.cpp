@@ -4,7 +4,6 @@
 #include <numeric>
 #include <sstream>
 
-#include <pcl/filters/statistical_outlier_removal.h>
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_types.h>
@@ -123,16 +122,40 @@ PointCloud smoothSurface(const PointCloud& cloud, double radius, int polynomial_
   return out;
 }
 
+// PCL's StatisticalOutlierRemoval, rule for rule (k + 1 nearest with the
+// point itself first, the mean of the k distances, the threshold mean +
+// std_ratio x sample deviation, keep distance <= threshold), with the
+// searches in parallel: PCL's filter is single-threaded, and with three
+// calls a run on 60-130 k points it was the largest framework phase
+// (merge, 2.0 s of the default run). ModelFusion.StatisticalOutlierRemoval-
+// KeepsExactlyWhatPclKeeps compares the two.
 PointCloud removeStatisticalOutliers(const PointCloud& cloud, int neighbours, double std_ratio) {
   if (int(cloud.size()) <= neighbours) return cloud;
-  pcl::PointCloud<pcl::PointXYZRGBNormal>::Ptr points = toPcl(cloud);
-  pcl::StatisticalOutlierRemoval<pcl::PointXYZRGBNormal> filter;
-  filter.setInputCloud(points);
-  filter.setMeanK(neighbours);
-  filter.setStddevMulThresh(std_ratio);
-  pcl::PointCloud<pcl::PointXYZRGBNormal> kept;
-  filter.filter(kept);
-  return fromPcl(kept, cloud.hasColors(), cloud.hasNormals());
+  pcl::PointCloud<pcl::PointXYZ>::Ptr points(new pcl::PointCloud<pcl::PointXYZ>);
+  for (const auto& p : cloud.xyz) points->push_back({p.x(), p.y(), p.z()});
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  tree.setInputCloud(points);
+  std::vector<float> mean_distance(cloud.size(), 0.0f);
+  parallelFor(cloud.size(), [&](std::size_t i) {
+    thread_local std::vector<int> indices;
+    thread_local std::vector<float> squared;
+    if (tree.nearestKSearch(points->at(i), neighbours + 1, indices, squared) == 0) return;
+    double sum = 0.0;
+    for (int k = 1; k < neighbours + 1; ++k) sum += std::sqrt(squared[std::size_t(k)]);
+    mean_distance[i] = float(sum / neighbours);
+  });
+  double sum = 0.0, squares = 0.0;
+  for (const float d : mean_distance) sum += d, squares += d * d;  // a float square, as PCL's
+  const double n = double(cloud.size());
+  const double threshold = sum / n + std_ratio * std::sqrt((squares - sum * sum / n) / (n - 1.0));
+  PointCloud kept;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    if (double(mean_distance[i]) > threshold) continue;
+    kept.xyz.push_back(cloud.xyz[i]);
+    if (cloud.hasColors()) kept.rgb.push_back(cloud.rgb[i]);
+    if (cloud.hasNormals()) kept.normals.push_back(cloud.normals[i]);
+  }
+  return kept;
 }
 
 QualityFigures computeQuality(const PointCloud& cloud, int k, double radius, std::size_t query_stride) {

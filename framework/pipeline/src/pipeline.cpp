@@ -561,8 +561,8 @@ class Pipeline::Impl {
     const std::string host = checkpoints_.host != nullptr ? checkpoints_.host->save() : "";
     store_.writeState(out.bytes(), host, appended);
     if (new_model) store_.removeModelsBefore(model_merges_);
-    log_.debug("checkpoint: " + fixed(double(out.bytes().size() + host.size()) / 1e6, 1) + " MB in " +
-               fixed(seconds(started) * 1e3, 0) + " ms");
+    log_.debug("checkpoint: " + fixed(double(out.bytes().size()) / 1e6, 1) + " MB of pipeline state, " +
+               fixed(double(host.size()) / 1e6, 1) + " MB of host state in " + fixed(seconds(started) * 1e3, 0) + " ms");
     if (checkpoints_.halt_after_steps > 0 && ++steps_checkpointed_ == checkpoints_.halt_after_steps) {
       log_.warn("halting after checkpoint " + std::to_string(steps_checkpointed_) + " (halt_after_steps, a test hook)");
       std::_Exit(kHaltExitCode);

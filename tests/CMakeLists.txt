@@ -153,9 +153,10 @@ endif()
 # The whole method through `aom run` (small and fast; the full run is `make run`).
 if(TARGET aom_pipeline AND TARGET aom_sim)
   find_package(nlohmann_json 3 REQUIRED)
-  aom_test(aom_end_to_end_tests DEPENDS aom SOURCES integration/test_support.cpp end_to_end/end_to_end_test.cpp)
+  aom_test(aom_end_to_end_tests DEPENDS aom SOURCES integration/test_support.cpp end_to_end/end_to_end_test.cpp
+    end_to_end/checkpoint_store_test.cpp)
   target_include_directories(aom_end_to_end_tests PRIVATE integration)
-  target_link_libraries(aom_end_to_end_tests PRIVATE nlohmann_json::nlohmann_json)
+  target_link_libraries(aom_end_to_end_tests PRIVATE nlohmann_json::nlohmann_json aom_pipeline)
   foreach(plugin_target aom_sim aom_table_cluster aom_opencv_features aom_registration aom_loop_optimizers
                         aom_push_planners aom_feasibility aom_task_scorers aom_meshers)
     if(TARGET ${plugin_target})

@@ -222,7 +222,8 @@ void CheckpointStore::readModel(int merges, PointCloud& model_M) const {
 }
 
 void CheckpointStore::writeState(const std::string& pipeline_state, const std::string& host_state,
-                                 const std::vector<std::string>& appended_files) const {
+                                 const std::vector<std::string>& appended_files, int model_in_use) {
+  waitForWrites();
   fs::create_directories(folder());
   StateWriter out;
   out.put(std::string(kMagic));
@@ -235,10 +236,25 @@ void CheckpointStore::writeState(const std::string& pipeline_state, const std::s
   }
   out.put(pipeline_state);
   out.put(host_state);
-  writeFile(path("state.bin"), out.bytes());
+  pending_ = std::async(std::launch::async, [this, bytes = out.take(), model_in_use] {
+    writeFile(path("state.bin"), bytes);
+    if (model_in_use > 0) removeModelsBefore(model_in_use);
+  });
 }
 
-CheckpointStore::Saved CheckpointStore::readState() const {
+void CheckpointStore::waitForWrites() {
+  if (pending_.valid()) pending_.get();  // get() rethrows what the write threw
+}
+
+CheckpointStore::~CheckpointStore() {
+  try {
+    waitForWrites();
+  } catch (const std::exception&) {  // the pipeline waits and reports before; nothing to tell here
+  }
+}
+
+CheckpointStore::Saved CheckpointStore::readState() {
+  waitForWrites();
   if (!exists())
     throw Error("'" + run_directory_ + "' has no checkpoint (" + path("state.bin") +
                 "): it finished, or was started before checkpoints existed, or is not a run folder");
@@ -262,6 +278,9 @@ CheckpointStore::Saved CheckpointStore::readState() const {
   return saved;
 }
 
-void CheckpointStore::remove() const { fs::remove_all(folder()); }
+void CheckpointStore::remove() {
+  waitForWrites();
+  fs::remove_all(folder());
+}
 
 }  // namespace aom::pipeline

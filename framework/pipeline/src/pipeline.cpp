@@ -115,7 +115,13 @@ class Pipeline::Impl {
   }
 
   void discardCheckpoint() {
-    if (checkpoints_.enabled) store_.remove();
+    if (!checkpoints_.enabled) return;
+    try {
+      store_.waitForWrites();
+    } catch (const Error& error) {  // the run is over: the checkpoint that failed is not needed any more
+      log_.warn(std::string("the last checkpoint was not written: ") + error.what());
+    }
+    store_.remove();
   }
 
  private:
@@ -559,11 +565,12 @@ class Pipeline::Impl {
     if (checkpoints_.host != nullptr)
       for (auto& name : checkpoints_.host->appendedFiles()) appended.push_back(std::move(name));
     const std::string host = checkpoints_.host != nullptr ? checkpoints_.host->save() : "";
-    store_.writeState(out.bytes(), host, appended);
-    if (new_model) store_.removeModelsBefore(model_merges_);
+    store_.writeState(out.bytes(), host, appended, new_model ? model_merges_ : 0);
     log_.debug("checkpoint: " + fixed(double(out.bytes().size()) / 1e6, 1) + " MB of pipeline state, " +
-               fixed(double(host.size()) / 1e6, 1) + " MB of host state in " + fixed(seconds(started) * 1e3, 0) + " ms");
+               fixed(double(host.size()) / 1e6, 1) + " MB of host state, encoded in " +
+               fixed(seconds(started) * 1e3, 0) + " ms (written in the background)");
     if (checkpoints_.halt_after_steps > 0 && ++steps_checkpointed_ == checkpoints_.halt_after_steps) {
+      store_.waitForWrites();
       log_.warn("halting after checkpoint " + std::to_string(steps_checkpointed_) + " (halt_after_steps, a test hook)");
       std::_Exit(kHaltExitCode);
     }

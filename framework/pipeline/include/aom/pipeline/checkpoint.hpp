@@ -6,6 +6,7 @@
 // Files the run appends to are cut back to their length at the checkpoint, so
 // a run killed between an append and the next checkpoint does not repeat rows.
 #include <cstdint>
+#include <future>
 #include <string>
 #include <utility>
 #include <vector>
@@ -31,6 +32,9 @@ class HostState {
 class CheckpointStore {
  public:
   explicit CheckpointStore(std::string run_directory);
+  ~CheckpointStore();
+  CheckpointStore(const CheckpointStore&) = delete;
+  CheckpointStore& operator=(const CheckpointStore&) = delete;
 
   bool exists() const;
   std::string folder() const;
@@ -47,9 +51,17 @@ class CheckpointStore {
   void removeModelsBefore(int merges) const;
 
   /// Replaces state.bin atomically (write, then rename) with the pipeline's
-  /// and the host's state and the current length of every appended file.
+  /// and the host's state and the length every appended file has now; then
+  /// removes the model files older than `model_in_use` (0: none), which the
+  /// state no longer refers to. The bytes are encoded before this returns;
+  /// the file is written in the background, while the run goes on (the
+  /// default run's 6.5 MB a step took 25 ms on its critical path). Writes
+  /// stay in order: each waits for the one before, and so do readState and
+  /// remove. A failed write is thrown by the next call, or by waitForWrites.
   void writeState(const std::string& pipeline_state, const std::string& host_state,
-                  const std::vector<std::string>& appended_files) const;
+                  const std::vector<std::string>& appended_files, int model_in_use = 0);
+  /// Blocks until the last state is on disk; throws Error if writing it failed.
+  void waitForWrites();
 
   struct Saved {
     std::string pipeline_state;
@@ -57,14 +69,15 @@ class CheckpointStore {
   };
   /// Reads state.bin and cuts the appended files back to their saved length.
   /// Throws Error naming the file when there is no usable checkpoint.
-  Saved readState() const;
+  Saved readState();
 
   /// After a finished run: the checkpoint is no longer needed.
-  void remove() const;
+  void remove();
 
  private:
   std::string path(const std::string& name) const;
   std::string run_directory_;
+  std::future<void> pending_;  ///< the state being written in the background
 };
 
 }  // namespace aom::pipeline

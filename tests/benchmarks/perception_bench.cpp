@@ -309,6 +309,8 @@ void compareFeatures(const std::vector<TruthFrame>& frames) {
       {"asift", "max_tilt: 5"},
       {"asift", "image_scale: 1.0"},
       {"asift", "image_scale: 0.35"},
+      {"asift", "flann_checks: 64"},
+      {"asift", "contrast_threshold: 0.06"},
       {"sift", ""},
       {"orb", ""},
       {"akaze", ""}};

@@ -13,7 +13,7 @@ struct MatchingOptions {
   /// Keep only matches that are also the best match in the other direction.
   bool cross_check = false;
   /// FLANN leaves visited per query (float descriptors only).
-  int flann_checks = 32;
+  int flann_checks = 64;
   /// Seeds FLANN's randomised kd-trees so that matching is reproducible.
   std::uint64_t seed = 0;
 };

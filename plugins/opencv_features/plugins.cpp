@@ -69,13 +69,13 @@ class AsiftMatcher final : public OpenCvMatcher {
 
   // Why image_scale 0.5: SIFT doubles its input before the first octave, so
   // the half-size crop is still sampled at the frame's own resolution, and
-  // each warped view costs a quarter. aom-bench-perception (max_tilt 5), milk
-  // box pairs on one core: 957 ms and 772 inliers a pair at 1.0, 202 ms and 223
+  // each warped view costs a quarter. aom-bench-perception, milk box
+  // pairs on one core: 957 ms and 772 inliers a pair at 1.0, 202 ms and 223
   // inliers at 0.5, rotation error 0.27 vs 0.47 deg (ICP refines either).
   // The default run stays within the targets at 0.5; the soup can, whose
   // only cue for the turn is its label, needs 1.0 (configs/soup_can.yaml).
   static constexpr double kAsiftImageScale = 0.5;
-  static constexpr std::int64_t kAsiftMaxTilt = 3;
+  static constexpr std::int64_t kAsiftMaxTilt = 5;
 
   // Why crop_margin: ASIFT runs SIFT's whole pyramid on each of its
   // warped views (43 at max_tilt 5), and a detection mask only
@@ -87,12 +87,15 @@ class AsiftMatcher final : public OpenCvMatcher {
   // 0.30-0.43 s for 4.5k keypoints, with the same motion estimate.
   static ParamSchema parameters() {
     ParamSchema s;
-    // Why 3 (tilts 1, 1.41, 2: faces up to 60 deg from the view) and not Yu &
-    // Morel's 5 (up to 5.66, 80 deg): each tilt costs about as much as 2.5
-    // unwarped images, and a push turns the object ~10 deg between frames.
-    // aom-bench-perception, milk box pairs on one core: 235 ms and 223
-    // inliers at 5, 116 ms and 178 at 3, the same rotation error (0.47 deg);
-    // the default run: features 11.9 -> 6.8 s, completeness and F unchanged.
+    // Yu & Morel's 5 (tilts up to 5.66, faces up to 80 deg from the view).
+    // 3 (tilts 1, 1.41, 2) halves the cost (each tilt costs about 2.5
+    // unwarped images; aom-bench-perception, milk box pairs on one core:
+    // 235 -> 116 ms, 223 -> 178 inliers, rotation error 0.47 deg either way)
+    // and the default run kept its figures (features 11.9 -> 6.8 s), but the
+    // robustness seeds lost accuracy: seed 10's per-frame error 0.39 -> 0.47
+    // deg median, F at 3 mm 0.972 -> 0.950 (0.935 with flann_checks 32), so
+    // ICP does not fully undo a poorer guess. Kept at 5; `max_tilt: 3` in a
+    // config is the faster variant.
     s.integer("max_tilt", kAsiftMaxTilt, "",
               "highest tilt index: tilts tilt_step^k up to k = max_tilt (5 in Yu & Morel); the highest tilt "
               "must stay within 16")

@@ -1,13 +1,18 @@
 // aom-bench-mesher: the mesher plugins and cgal_poisson's speed keys side by
 // side on one model.ply (a run folder's, `make run` writes one), each
 // variant's time as a ratio of the default's. Usage:
-//   aom-bench-mesher RUN_DIR/model.ply
+//   aom-bench-mesher [RUN_DIR/model.ply]
+// Without a file (as `make bench` runs it): a 95 x 65 x 195 mm box, about
+// the milk box, sampled every 1.4 mm like the default run's model with
+// 0.5 mm of noise along its outward normals.
 // Times are wall and process CPU time of reconstruct() alone (the plugin's
 // whole work: normals, thinning, solve, surface meshing, trimming); the
 // mesh's vertices, faces, open edges and volume show what a variant gives
 // up. Each variant runs twice and the faster run counts (the machine may be
 // shared).
 #include <time.h>
+
+#include <random>
 
 #include <chrono>
 #include <cstdio>
@@ -93,21 +98,43 @@ Figures measure(Mesher& mesher, const PointCloud& cloud) {
   return best;
 }
 
+/// The surface of an axis-aligned box centred on the origin, a point every
+/// `spacing` on each face, pushed along its outward normal by N(0, noise).
+PointCloud noisyBox(const Eigen::Vector3f& size, float spacing, float noise) {
+  std::mt19937 rng(1);
+  std::normal_distribution<float> offset(0.0f, noise);
+  PointCloud cloud;
+  for (int axis = 0; axis < 3; ++axis)
+    for (const float side : {-1.0f, 1.0f}) {
+      const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+      for (float a = -size[u] / 2; a <= size[u] / 2; a += spacing)
+        for (float b = -size[v] / 2; b <= size[v] / 2; b += spacing) {
+          Eigen::Vector3f normal = Eigen::Vector3f::Zero(), p;
+          normal[axis] = side;
+          p[axis] = side * size[axis] / 2, p[u] = a, p[v] = b;
+          cloud.xyz.push_back(p + offset(rng) * normal);
+          cloud.normals.push_back(normal);
+        }
+    }
+  return cloud;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::fprintf(stderr, "usage: %s MODEL_PLY (e.g. a run folder's model.ply; `make run` writes one)\n", argv[0]);
+  if (argc > 2) {
+    std::fprintf(stderr, "usage: %s [MODEL_PLY] (e.g. a run folder's model.ply; without it a noisy box)\n", argv[0]);
     return 2;
   }
   PointCloud cloud;
+  const std::string source = argc == 2 ? argv[1] : "a 95 x 65 x 195 mm box, 1.4 mm apart, 0.5 mm noise";
   try {
-    cloud = evaluation::readPlyCloud(argv[1]);
+    cloud = argc == 2 ? evaluation::readPlyCloud(argv[1]) : noisyBox({0.095f, 0.065f, 0.195f}, 0.0014f, 0.0005f);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return 1;
   }
-  std::printf("aom-bench-mesher: %zu points from %s (normals: %s)\n", cloud.size(), argv[1],
+  std::printf("aom-bench-mesher: %zu points from %s (normals: %s)\n", cloud.size(), source.c_str(),
               cloud.hasNormals() ? "yes" : "no");
   const std::vector<std::pair<std::string, std::string>> variants = {
       {"cgal_poisson", ""},

@@ -306,10 +306,10 @@ void compareFeatures(const std::vector<TruthFrame>& frames) {
   std::printf("%-34s %9s %9s %9s %10s %10s\n", "plugin", "cpu ms", "wall ms", "inliers", "rot deg", "trans mm");
   const std::vector<std::pair<std::string, std::string>> variants = {
       {"asift", ""},
-      {"asift", "max_tilt: 5"},
+      {"asift", "max_tilt: 3"},
       {"asift", "image_scale: 1.0"},
       {"asift", "image_scale: 0.35"},
-      {"asift", "flann_checks: 64"},
+      {"asift", "flann_checks: 32"},
       {"asift", "contrast_threshold: 0.06"},
       {"sift", ""},
       {"orb", ""},

@@ -180,6 +180,36 @@ TEST(VoxelMapAnalytic, SolidCentroidOfTheSeenBoxShadow) {
 // ---------------------------------------------------------------------------
 // Ocplane on the unseen bottom
 
+// A view of 40 k noisy points is cast on several threads; in calls of 1000
+// points (below the threshold for a second thread) it is cast one ray after
+// another in the same order. Both must leave every voxel in the same state,
+// after a labelling too (ocplane voxels that a later view lowers).
+TEST(VoxelMapParallel, ManyRaysAtOnceGiveExactlyTheSerialMap) {
+  const Obb obb = boxObb({0, 0, 0.05}, {0.09, 0.07, 0.1});
+  VoxelMap together(obb, settings(0.003, 0.015)), in_chunks(obb, settings(0.003, 0.015));
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> across(-0.06f, 0.06f), noise(-0.004f, 0.004f);
+  const auto view = [&](const Eigen::Vector3d& camera, bool label) {
+    std::vector<Eigen::Vector3f> points, around;
+    for (int i = 0; i < 40000; ++i) points.push_back({across(rng), across(rng), 0.1f + noise(rng)});
+    for (int i = 0; i < 5000; ++i) around.push_back({1.5f * across(rng), 1.5f * across(rng), 0.0f});
+    together.integrateFreeSpace(camera, around);
+    together.integrate(camera, points);
+    for (std::size_t i = 0; i < around.size(); i += 1000)
+      in_chunks.integrateFreeSpace(camera, {around.begin() + long(i), around.begin() + long(std::min(around.size(), i + 1000))});
+    for (std::size_t i = 0; i < points.size(); i += 1000)
+      in_chunks.integrate(camera, {points.begin() + long(i), points.begin() + long(std::min(points.size(), i + 1000))});
+    if (label) together.labelOcplane(), in_chunks.labelOcplane();
+  };
+  view({0.3, 0.1, 0.5}, true);
+  view({-0.4, -0.2, 0.3}, false);
+  ASSERT_EQ(together.data(), in_chunks.data());
+  const VoxelCounts c = together.counts();
+  EXPECT_GT(c.occupied, 0);
+  EXPECT_GT(c.empty, 0);
+  EXPECT_GT(c.occluded, 0) << "the views leave shadows: the comparison covers every rule";
+}
+
 TEST(VoxelMapOcplane, UnseenBottomOfABoxOnTheTableIsOcplane) {
   VoxelMap map(boxObb({0, 0, 0.03}, {0.06, 0.045, 0.06}), settings(0.003, 0.009));
   // Table at the voxel plane k = 3 (W z of that plane); box on it with

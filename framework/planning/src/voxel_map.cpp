@@ -9,8 +9,11 @@
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <thread>
+#include <vector>
 
 #include <aom/errors.hpp>
+#include <aom/parallel.hpp>
 
 namespace aom::planning {
 namespace {
@@ -50,6 +53,41 @@ struct ToGrid {
     return dda::GridRay(o.data(), d.data());
   }
 };
+
+/// Rank of a state in what a ray can make of a voxel: behind a hit occluded
+/// unless seen, before it empty unless occupied, at it occupied. Every ray
+/// only raises voxels in this order (ocplane, left by an earlier labelling,
+/// is lowered to occluded behind a hit, so it ranks below).
+constexpr std::uint8_t kRank[] = {/*Unlabeled*/ 0, /*Empty*/ 3, /*Occupied*/ 4, /*Occluded*/ 2, /*Ocplane*/ 1};
+
+/// Casts every point's ray with cast(states, point) on up to the machine's
+/// cores. Since each ray only raises voxels in kRank's order, a voxel ends at
+/// the highest state any ray gave it, whatever the order of the rays: each
+/// thread casts its share into its own copy of the map and the copies are
+/// merged by rank, which is exactly the serial result (VoxelMap tests compare
+/// the two). The default run's maps took 1.0 s on one thread.
+template <class Cast>
+void castRays(std::vector<std::uint8_t>& states, const std::vector<Eigen::Vector3f>& points, Cast cast) {
+  constexpr std::size_t kMinRaysPerThread = 2048;
+  const std::size_t threads = std::min<std::size_t>(std::max(1u, std::thread::hardware_concurrency()),
+                                                    std::max<std::size_t>(1, points.size() / kMinRaysPerThread));
+  if (threads == 1) {
+    for (const Eigen::Vector3f& p : points) cast(states.data(), p);
+    return;
+  }
+  std::vector<std::vector<std::uint8_t>> copies(threads - 1, states);
+  const std::size_t chunk = (points.size() + threads - 1) / threads;
+  parallelFor(
+      threads,
+      [&](std::size_t t) {
+        std::uint8_t* const s = t == 0 ? states.data() : copies[t - 1].data();
+        for (std::size_t i = t * chunk; i < std::min(points.size(), (t + 1) * chunk); ++i) cast(s, points[i]);
+      },
+      1);
+  for (const auto& copy : copies)
+    for (std::size_t n = 0; n < states.size(); ++n)
+      if (kRank[copy[n]] > kRank[states[n]]) states[n] = copy[n];
+}
 
 bool finite(const Eigen::Vector3f& p) { return std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z()); }
 
@@ -129,12 +167,11 @@ void VoxelMap::markSupport(double table_z_W) {
 void VoxelMap::integrate(const Eigen::Vector3d& camera_W, const std::vector<Eigen::Vector3f>& points_W) {
   checkCamera(camera_W, "integrate");
   const ToGrid to_grid(T_W_G_, voxel_, camera_W);
-  std::uint8_t* const s = states_.data();
-  for (const Eigen::Vector3f& p : points_W) {
-    if (!finite(p)) continue;
+  castRays(states_, points_W, [&](std::uint8_t* s, const Eigen::Vector3f& p) {
+    if (!finite(p)) return;
     const dda::GridRay ray = to_grid.ray(p);
     double t0 = 0.0, t1 = std::numeric_limits<double>::infinity();
-    if (!dda::clipToGrid(ray, dims_, t0, t1)) continue;
+    if (!dda::clipToGrid(ray, dims_, t0, t1)) return;
     // The point is at t = 1. A point in front of the grid (t0 > 1) leaves the
     // whole crossing behind it: occluded. Voxels past t_carve stay as they are.
     bool behind = t0 > 1.0;
@@ -153,25 +190,24 @@ void VoxelMap::integrate(const Eigen::Vector3d& camera_W, const std::vector<Eige
       }
       return true;
     });
-  }
+  });
 }
 
 void VoxelMap::integrateFreeSpace(const Eigen::Vector3d& camera_W, const std::vector<Eigen::Vector3f>& ends_W) {
   checkCamera(camera_W, "integrateFreeSpace");
   const ToGrid to_grid(T_W_G_, voxel_, camera_W);
-  std::uint8_t* const s = states_.data();
-  for (const Eigen::Vector3f& p : ends_W) {
-    if (!finite(p)) continue;
+  castRays(states_, ends_W, [&](std::uint8_t* s, const Eigen::Vector3f& p) {
+    if (!finite(p)) return;
     const dda::GridRay ray = to_grid.ray(p);
     double t0 = 0.0, t1 = 1.0;
-    if (!dda::clipToGrid(ray, dims_, t0, t1)) continue;
+    if (!dda::clipToGrid(ray, dims_, t0, t1)) return;
     const double t_carve = 1.0 - carve_margin_ / std::max(1e-9, (p.cast<double>() - camera_W).norm());
     dda::walkGrid(ray, dims_, t0, [&](std::int64_t n, double t_leave) {
       if (t_leave >= t_carve) return false;  // the end voxel and the margin before it stay as they are
       if (s[n] != kOccupied) s[n] = kEmpty;
       return true;
     });
-  }
+  });
 }
 
 void VoxelMap::labelOcplane() {

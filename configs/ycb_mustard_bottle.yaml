@@ -26,3 +26,11 @@ pipeline:
   # 6 -> 9 mm: precision at 3 mm 0.957 -> 0.975, accuracy 1.18 -> 1.07 mm, completeness 0.968 -> 0.967 (seed 7, with
   # the two changes above); seeds 3/1 F 0.927 -> 0.935, 0.924 -> 0.937.
   model_smoothing_radius: 0.009
+  # The bottom (the loop-1 support face) is seen only in loop 2, in a few frames at 51-80 deg incidence, so its
+  # points are sparser than the rest of the model: the global outlier removal after the merge dropped 509 of its
+  # 1107 points (mean 20-NN distance 3.36 mm against a threshold of 3.33 mm) although the map counted it as seen,
+  # and the 9 mm MLS rounded its rim off. Seed 7: completeness at 3 mm 0.967 -> 0.9925, F 0.971 -> 0.986,
+  # accuracy 1.07 -> 1.03 mm (local merge filter alone: 0.987; normal limit alone: 0.969). Seeds 1/3 unchanged
+  # (loop 2 is cut short there: C 0.906/0.913).
+  model_merge_outlier_filter: local
+  model_smoothing_max_normal_deg: 45

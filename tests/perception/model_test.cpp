@@ -82,6 +82,40 @@ TEST(ModelFusion, StatisticalOutlierRemovalKeepsExactlyWhatPclKeeps) {
   }
 }
 
+// A dense patch (2 mm apart, as the fused model of many frames) beside a
+// sparse one (5 mm apart, a face seen only at a grazing angle), and stray
+// points above both. The global filter thins out the sparse, real surface;
+// the local one keeps it whole and still drops the strays.
+TEST(ModelFusion, LocalOutlierRemovalKeepsSparselySeenSurfaces) {
+  PointCloud cloud = grid(60, 0.002);  // x, y in [0, 0.118]
+  for (int i = 0; i < 12; ++i)
+    for (int j = 0; j < 12; ++j) cloud.xyz.emplace_back(0.13f + 0.005f * float(i), 0.005f * float(j), 0.0f);
+  const std::size_t surface = cloud.size(), sparse = 12 * 12;
+  for (int i = 0; i < 10; ++i) cloud.xyz.emplace_back(0.01f + 0.02f * float(i), 0.05f, 0.03f + 0.01f * float(i % 3));
+  cloud.rgb.assign(cloud.size(), {1, 2, 3});
+  cloud.normals.assign(cloud.size(), Eigen::Vector3f::UnitZ());
+  const auto count = [&](const PointCloud& kept) {
+    std::size_t on_sparse = 0, strays = 0;
+    for (const auto& p : kept.xyz) {
+      if (p.z() > 0.01f) ++strays;
+      else if (p.x() > 0.125f) ++on_sparse;
+    }
+    return std::pair<std::size_t, std::size_t>{on_sparse, strays};
+  };
+  const auto [global_sparse, global_strays] = count(perception::removeStatisticalOutliers(cloud, 20, 2.0));
+  EXPECT_LT(global_sparse, sparse / 2) << "the global filter takes the sparse surface for outliers";
+  const PointCloud local = perception::removeLocalOutliers(cloud, 20, 2.0);
+  const auto [local_sparse, local_strays] = count(local);
+  EXPECT_EQ(local_strays, 0u);
+  EXPECT_GE(local_sparse, sparse * 9 / 10) << "the sparse surface stays (its edge may go)";
+  EXPECT_GE(local.size(), (surface - sparse) * 9 / 10 + local_sparse);
+  ASSERT_EQ(local.rgb.size(), local.size());
+  ASSERT_EQ(local.normals.size(), local.size());
+  EXPECT_EQ(local.rgb.front(), (Rgb{1, 2, 3}));
+  EXPECT_EQ(perception::removeLocalOutliers(grid(4, 0.01), 20, 2.0).size(), 16u) << "too few points: unchanged";
+  EXPECT_THROW(perception::removeLocalOutliers(cloud, 0, 2.0), InvalidInputError);
+}
+
 // Depth noise of 1 mm on a plane and on a sphere (r = 5 cm), 1.5 mm apart:
 // projected onto their local planes the points return to the true surface.
 TEST(ModelSmoothing, PullsNoiseOntoTheSurfaceAndKeepsItsShape) {
@@ -110,6 +144,34 @@ TEST(ModelSmoothing, PullsNoiseOntoTheSurfaceAndKeepsItsShape) {
   EXPECT_LT(std::abs(flat.normals[3240].z()), 1.0f + 1e-6f);
   EXPECT_GT(std::abs(flat.normals[3240].z()), 0.98f) << "normals from the fitted planes";
   EXPECT_EQ(perception::smoothSurface(plane, 0.0).xyz, plane.xyz) << "radius 0 is off";
+}
+
+// An edge of a box: the floor z = 0 (normals +z) meets the wall x = 0 (normals
+// +x), both sampled 1.5 mm apart without noise. Plain MLS fits planes across
+// the edge and rounds it off; with the normal limit each face is fitted on its
+// own and the points stay where they are.
+TEST(ModelSmoothing, NormalLimitKeepsEdgesSharp) {
+  PointCloud edge;
+  for (int i = 1; i <= 30; ++i)
+    for (int j = 0; j < 40; ++j) {
+      edge.xyz.push_back({0.0015f * float(i), 0.0015f * float(j), 0.0f});
+      edge.normals.push_back(Eigen::Vector3f::UnitZ());
+      edge.xyz.push_back({0.0f, 0.0015f * float(j), 0.0015f * float(i)});
+      edge.normals.push_back(Eigen::Vector3f::UnitX());
+    }
+  const auto worst = [&](const PointCloud& smoothed) {
+    double moved = 0;
+    for (std::size_t i = 0; i < edge.size(); ++i)
+      moved = std::max(moved, double((smoothed.xyz[i] - edge.xyz[i]).norm()));
+    return moved;
+  };
+  const PointCloud rounded = perception::smoothSurface(edge, 0.009);
+  const PointCloud sharp = perception::smoothSurface(edge, 0.009, 1, 45.0);
+  ASSERT_EQ(sharp.size(), edge.size());
+  EXPECT_GT(worst(rounded), 0.001) << "fitted across the edge, points near it move by millimetres";
+  EXPECT_LT(worst(sharp), 1e-5);
+  EXPECT_GT(sharp.normals[0].z(), 0.999f) << "the floor's normal comes from the floor alone";
+  EXPECT_EQ(perception::smoothSurface(edge, 0.009, 1, 180.0).xyz, rounded.xyz) << "180 deg: every neighbour";
 }
 
 TEST(QualityFigures, MatchTheLatticeAnalytically) {

@@ -18,6 +18,15 @@ const ParamSchema& pipelineSchema() {
     s.real("model_smoothing_radius", 0.006, "m",
            "moving-least-squares radius for the final model (pulls the fused noise shell onto the surface; 0: off)")
         .range(0.0, 0.05);
+    s.real("model_smoothing_max_normal_deg", 180.0, "deg",
+           "final smoothing: fit each point's plane only to the neighbours whose normal is within this angle of its "
+           "own (keeps edges sharp; 180: all neighbours)")
+        .range(0.0, 180.0);
+    s.choice("model_merge_outlier_filter", "global", {"global", "local"},
+             "outlier removal after a loop is merged into the model: global = a point's mean distance to its 20 "
+             "nearest against the whole model's (thins out a face that only the new loop saw, sparsely, e.g. at a "
+             "grazing angle); local = against its neighbours' own (drops isolated points, keeps such faces). Each "
+             "loop's own fused frames are always filtered globally");
     s.real("inter_loop_min_fitness", 0.6, "", "ICP fitness below which inter-loop registration goes global")
         .range(0.0, 1.0);
     s.flag("inter_loop_table_contact", true,

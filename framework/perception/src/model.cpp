@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <numeric>
 #include <sstream>
 
@@ -82,7 +83,7 @@ PointCloud fuseVoxelGrid(const std::vector<PointCloud>& clouds, double voxel) {
 // MovingLeastSquares (order 1) took ~30 s on a 130 k-point model here; this
 // takes ~1.5 s with the same neighbourhoods, because it skips MLS's general
 // polynomial machinery that order 1 does not need.
-PointCloud smoothSurface(const PointCloud& cloud, double radius, int polynomial_order) {
+PointCloud smoothSurface(const PointCloud& cloud, double radius, int polynomial_order, double max_normal_deg) {
   if (!(radius > 0.0) || cloud.size() < 10) return cloud;
   if (polynomial_order != 1)
     throw InvalidInputError("smoothSurface: only polynomial order 1 (planes) is implemented; got " +
@@ -94,11 +95,22 @@ PointCloud smoothSurface(const PointCloud& cloud, double radius, int polynomial_
   PointCloud out = cloud;
   if (!out.hasNormals()) out.normals.assign(cloud.size(), Eigen::Vector3f::UnitZ());
   const double h2 = radius * radius / 4.0;  // Gaussian weight exp(-d² / h²), h = radius / 2
+  const bool by_normal = cloud.hasNormals() && max_normal_deg < 180.0;
+  const float min_cos = float(std::cos(std::clamp(max_normal_deg, 0.0, 180.0) * M_PI / 180.0));
   // Each point reads the input cloud only and writes its own output slot.
   parallelFor(cloud.size(), [&](std::size_t i) {
     thread_local std::vector<int> indices;
     thread_local std::vector<float> squared;
     if (tree.radiusSearch(points->at(i), radius, indices, squared) < 5) return;
+    if (by_normal) {  // only the neighbours on the point's own face
+      std::size_t kept = 0;
+      for (std::size_t k = 0; k < indices.size(); ++k)
+        if (cloud.normals[std::size_t(indices[k])].dot(cloud.normals[i]) >= min_cos)
+          indices[kept] = indices[k], squared[kept] = squared[k], ++kept;
+      if (kept < 5) return;
+      indices.resize(kept);
+      squared.resize(kept);
+    }
     double total = 0;
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
     for (std::size_t k = 0; k < indices.size(); ++k) {
@@ -156,6 +168,60 @@ PointCloud removeStatisticalOutliers(const PointCloud& cloud, int neighbours, do
     if (cloud.hasNormals()) kept.normals.push_back(cloud.normals[i]);
   }
   return kept;
+}
+
+PointCloud removeLocalOutliers(const PointCloud& cloud, int neighbours, double std_ratio) {
+  if (neighbours < 1) throw InvalidInputError("removeLocalOutliers: neighbours must be >= 1; got " + std::to_string(neighbours));
+  const std::size_t n = cloud.size();
+  if (int(n) <= neighbours) return cloud;
+  pcl::PointCloud<pcl::PointXYZ>::Ptr points(new pcl::PointCloud<pcl::PointXYZ>);
+  for (const auto& p : cloud.xyz) points->push_back({p.x(), p.y(), p.z()});
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  tree.setInputCloud(points);
+  const std::size_t k = std::size_t(neighbours);
+  std::vector<int> nearest(n * k);  // each point's neighbours, itself excluded
+  std::vector<double> spacing(n);   // mean distance to them
+  parallelFor(n, [&](std::size_t i) {
+    thread_local std::vector<int> indices;
+    thread_local std::vector<float> squared;
+    indices.assign(k + 1, 0);
+    squared.assign(k + 1, 0.0f);
+    const int found = tree.nearestKSearch(points->at(i), int(k + 1), indices, squared);
+    double sum = 0.0;
+    std::size_t used = 0;
+    for (int j = 0; j < found && used < k; ++j) {
+      if (std::size_t(indices[std::size_t(j)]) == i) continue;
+      nearest[i * k + used++] = indices[std::size_t(j)];
+      sum += std::sqrt(double(squared[std::size_t(j)]));
+    }
+    for (; used < k; ++used) nearest[i * k + used] = int(i);  // duplicates at one position: n <= k never reaches here
+    spacing[i] = sum / double(k);
+  });
+  std::vector<double> ratio(n, 1.0);
+  parallelFor(n, [&](std::size_t i) {
+    thread_local std::vector<double> around;
+    around.resize(k);
+    for (std::size_t j = 0; j < k; ++j) around[j] = spacing[std::size_t(nearest[i * k + j])];
+    std::nth_element(around.begin(), around.begin() + std::ptrdiff_t(k / 2), around.end());
+    const double median = around[k / 2];
+    ratio[i] = median > 0.0 ? spacing[i] / median : (spacing[i] > 0.0 ? std::numeric_limits<double>::infinity() : 1.0);
+  });
+  double sum = 0.0, sum2 = 0.0;
+  std::size_t finite = 0;
+  for (const double r : ratio)
+    if (std::isfinite(r)) sum += r, sum2 += r * r, ++finite;
+  const double mean = finite > 0 ? sum / double(finite) : 1.0;
+  const double deviation = finite > 1 ? std::sqrt(std::max(0.0, (sum2 - double(finite) * mean * mean) / double(finite - 1))) : 0.0;
+  const double threshold = mean + std_ratio * deviation;
+  PointCloud out;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!(ratio[i] <= threshold)) continue;
+    out.xyz.push_back(cloud.xyz[i]);
+    if (cloud.hasColors()) out.rgb.push_back(cloud.rgb[i]);
+    if (cloud.hasNormals()) out.normals.push_back(cloud.normals[i]);
+    if (cloud.hasPixels()) out.pixel.push_back(cloud.pixel[i]);
+  }
+  return out;
 }
 
 QualityFigures computeQuality(const PointCloud& cloud, int k, double radius, std::size_t query_stride) {

@@ -106,7 +106,7 @@ class Pipeline::Impl {
     result.loops = loops_;
     {
       const PhaseTimer timer(phases_, "smoothing");
-      result.model_M = perception::smoothSurface(model_M_, s_.model_smoothing_radius);
+      result.model_M = perception::smoothSurface(model_M_, s_.model_smoothing_radius, 1, s_.model_smoothing_max_normal_deg);
     }
     finishModel(result);
     result.framework_seconds = phases_;
@@ -343,6 +343,12 @@ class Pipeline::Impl {
 
   // ------------------------------------------------------------ outer loop
 
+  /// The outlier removal after a loop is merged (pipeline.model_merge_outlier_filter).
+  PointCloud removeMergeOutliers(const PointCloud& cloud) const {
+    return s_.model_merge_outlier_filter == "local" ? perception::removeLocalOutliers(cloud)
+                                                    : perception::removeStatisticalOutliers(cloud);
+  }
+
   void mergeLoop(LoopRecord& record, const Pose3& prior_T_M_L) {
     std::vector<PointCloud> clouds;
     for (const auto& f : record.frames) clouds.push_back(perception::transformed(f.object_W, f.T_L));
@@ -369,7 +375,7 @@ class Pipeline::Impl {
               (r.succeeded ? "" : " - below inter_loop_min_fitness, kept anyway"));
     levelOnTable(record);
     const PhaseTimer timer(phases_, "merge");
-    model_M_ = perception::removeStatisticalOutliers(
+    model_M_ = removeMergeOutliers(
         perception::fuseVoxelGrid({model_M_, perception::transformed(partial, record.T_M_L)}, s_.model_voxel));
     ++model_merges_;
   }

@@ -16,6 +16,8 @@ Settings settingsFrom(const Params& p) {
   s.non_neighbour_stride = int(p.integer("non_neighbour_stride"));
   s.model_voxel = p.real("model_voxel");
   s.model_smoothing_radius = p.real("model_smoothing_radius");
+  s.model_smoothing_max_normal_deg = p.real("model_smoothing_max_normal_deg");
+  s.model_merge_outlier_filter = p.text("model_merge_outlier_filter");
   s.inter_loop_min_fitness = p.real("inter_loop_min_fitness");
   s.inter_loop_table_contact = p.flag("inter_loop_table_contact");
   s.inter_loop_table_tolerance = p.real("inter_loop_table_tolerance");

@@ -19,10 +19,24 @@ PointCloud fuseVoxelGrid(const std::vector<PointCloud>& clouds, double voxel);
 /// fitted to its Gaussian-weighted neighbours within `radius` (m), normals
 /// from that plane (oriented like the input's), colours kept. Fused depth noise forms a shell a few millimetres thick; this
 /// pulls it onto the surface. radius <= 0 returns the cloud unchanged.
-PointCloud smoothSurface(const PointCloud& cloud, double radius, int polynomial_order = 1);
+/// max_normal_deg < 180 (and a cloud with normals): a neighbour whose normal
+/// turns more than that from the point's own does not count, so the faces on
+/// either side of an edge are fitted apart and the edge is not rounded off.
+PointCloud smoothSurface(const PointCloud& cloud, double radius, int polynomial_order = 1, double max_normal_deg = 180.0);
 
 /// Drops points whose mean distance to their `neighbours` nearest exceeds the
 /// global mean by `std_ratio` standard deviations.
 PointCloud removeStatisticalOutliers(const PointCloud& cloud, int neighbours = 20, double std_ratio = 2.0);
+
+/// Density-normalised statistical outlier removal: each point's mean distance
+/// to its `neighbours` nearest is divided by the median of the same figure over
+/// those neighbours, and points whose ratio exceeds the global mean ratio by
+/// `std_ratio` standard deviations are dropped. An isolated point stands far
+/// from neighbours that stand close to theirs (ratio well above 1); a surface
+/// that is only sampled more sparsely (seen in fewer frames, or at a grazing
+/// angle) has ratios near 1 and is kept, where removeStatisticalOutliers
+/// compares every point with the whole cloud's spacing and thins it out.
+/// Channels of the kept points are copied unchanged.
+PointCloud removeLocalOutliers(const PointCloud& cloud, int neighbours = 20, double std_ratio = 2.0);
 
 }  // namespace aom::perception

@@ -44,6 +44,8 @@ struct Settings {
   int non_neighbour_stride = 3;
   double model_voxel = 0.002;
   double model_smoothing_radius = 0.006;
+  double model_smoothing_max_normal_deg = 180.0;
+  std::string model_merge_outlier_filter = "global";  ///< "global" (removeStatisticalOutliers) or "local" (removeLocalOutliers)
   double inter_loop_min_fitness = 0.6;
   bool inter_loop_table_contact = true;
   double inter_loop_table_tolerance = 0.0015;

@@ -59,10 +59,8 @@ std::int32_t KdTree::buildNode(std::int32_t node, std::int32_t begin, std::int32
   return node;
 }
 
-std::int32_t KdTree::nearest(const Eigen::Vector3f& query, float max_squared, float& squared) const {
-  squared = max_squared;
-  std::int32_t best = -1;
-  if (nodes_.empty()) return best;
+template <class Bound, class Visit>
+void KdTree::forEachCandidateLeaf(const Eigen::Vector3f& query, const Bound& bound, const Visit& visit) const {
   struct Pending {
     std::int32_t node;
     float bound;
@@ -71,26 +69,35 @@ std::int32_t KdTree::nearest(const Eigen::Vector3f& query, float max_squared, fl
   stack[top++] = {0, 0.0f};
   while (top > 0) {
     const Pending item = stack[--top];
-    if (item.bound >= squared) continue;
+    if (item.bound >= bound()) continue;
     std::int32_t index = item.node;
     // Descend to the leaf on the query's side, remembering the far children.
     while (nodes_[std::size_t(index)].count == 0) {
       const Node& node = nodes_[std::size_t(index)];
       const float diff = query[node.axis] - node.split;
       const std::int32_t near = diff < 0.0f ? node.first : node.first + 1;
-      const float bound = diff * diff;
-      if (bound < squared && top < kStackSize) stack[top++] = {near == node.first ? node.first + 1 : node.first, bound};
+      const float far_bound = diff * diff;
+      if (far_bound < bound() && top < kStackSize)
+        stack[top++] = {near == node.first ? node.first + 1 : node.first, far_bound};
       index = near;
     }
-    const Node& leaf = nodes_[std::size_t(index)];
-    for (std::int32_t i = leaf.first; i < leaf.first + leaf.count; ++i) {
+    visit(nodes_[std::size_t(index)].first, nodes_[std::size_t(index)].count);
+  }
+}
+
+std::int32_t KdTree::nearest(const Eigen::Vector3f& query, float max_squared, float& squared) const {
+  squared = max_squared;
+  std::int32_t best = -1;
+  if (nodes_.empty()) return best;
+  forEachCandidateLeaf(query, [&] { return squared; }, [&](std::int32_t first, std::int32_t count) {
+    for (std::int32_t i = first; i < first + count; ++i) {
       const float d = (points_[std::size_t(i)] - query).squaredNorm();
       if (d < squared) {
         squared = d;
         best = i;
       }
     }
-  }
+  });
   return best < 0 ? -1 : original_[std::size_t(best)];
 }
 
@@ -99,26 +106,8 @@ int KdTree::knn(const Eigen::Vector3f& query, int k, std::int32_t* indices, floa
   if (nodes_.empty() || k <= 0) return 0;
   int found = 0;
   float worst = std::numeric_limits<float>::infinity();
-  struct Pending {
-    std::int32_t node;
-    float bound;
-  } stack[kStackSize];
-  int top = 0;
-  stack[top++] = {0, 0.0f};
-  while (top > 0) {
-    const Pending item = stack[--top];
-    if (item.bound >= worst) continue;
-    std::int32_t index = item.node;
-    while (nodes_[std::size_t(index)].count == 0) {
-      const Node& node = nodes_[std::size_t(index)];
-      const float diff = query[node.axis] - node.split;
-      const std::int32_t near = diff < 0.0f ? node.first : node.first + 1;
-      const float bound = diff * diff;
-      if (bound < worst && top < kStackSize) stack[top++] = {near == node.first ? node.first + 1 : node.first, bound};
-      index = near;
-    }
-    const Node& leaf = nodes_[std::size_t(index)];
-    for (std::int32_t i = leaf.first; i < leaf.first + leaf.count; ++i) {
+  forEachCandidateLeaf(query, [&] { return worst; }, [&](std::int32_t first, std::int32_t count) {
+    for (std::int32_t i = first; i < first + count; ++i) {
       const float d = (points_[std::size_t(i)] - query).squaredNorm();
       if (found == k && d >= worst) continue;
       // Insertion into the sorted list of the best k so far.
@@ -132,7 +121,7 @@ int KdTree::knn(const Eigen::Vector3f& query, int k, std::int32_t* indices, floa
       indices[slot] = i;
       if (found == k) worst = squared[k - 1];
     }
-  }
+  });
   for (int i = 0; i < found; ++i) indices[i] = original_[std::size_t(indices[i])];
   return found;
 }

@@ -45,6 +45,11 @@ class KdTree {
     std::uint8_t axis = 0;
   };
   std::int32_t buildNode(std::int32_t node, std::int32_t begin, std::int32_t end);
+  /// Depth-first search shared by the queries: visits every leaf that may hold
+  /// a point closer than bound() (re-read as the visits tighten it) with
+  /// visit(first, count), the leaf's range of points_.
+  template <class Bound, class Visit>
+  void forEachCandidateLeaf(const Eigen::Vector3f& query, const Bound& bound, const Visit& visit) const;
 
   std::vector<Eigen::Vector3f> points_;  // in leaf order
   std::vector<std::int32_t> original_;   // leaf order -> input index

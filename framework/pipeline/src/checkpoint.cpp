@@ -236,8 +236,13 @@ void CheckpointStore::writeState(const std::string& pipeline_state, const std::s
   }
   out.put(pipeline_state);
   out.put(host_state);
-  pending_ = std::async(std::launch::async, [this, bytes = out.take(), model_in_use] {
-    writeFile(path("state.bin"), bytes);
+  // The bytes stay the store's, so that they are freed on this thread, at the
+  // next write: a buffer freed by the writer whenever it finished moved the
+  // heap's later blocks, and CGAL's meshers, which break ties by address,
+  // then gave a different mesh.ply from the same run.
+  writing_ = out.take();
+  pending_ = std::async(std::launch::async, [this, model_in_use] {
+    writeFile(path("state.bin"), writing_);
     if (model_in_use > 0) removeModelsBefore(model_in_use);
   });
 }

@@ -77,6 +77,7 @@ class CheckpointStore {
  private:
   std::string path(const std::string& name) const;
   std::string run_directory_;
+  std::string writing_;        ///< the bytes of the state being written (read by the writer only)
   std::future<void> pending_;  ///< the state being written in the background
 };
 

@@ -165,6 +165,7 @@ int main(int argc, char** argv) {
     if (reference == 0) reference = f.wall_s;
     std::printf("%-46s %7.2f %7.2f %6.2f %8zu %8zu %6zu %9.4f %7.2f %7.3f\n", label.c_str(), f.wall_s, f.cpu_s,
                 f.wall_s / reference, f.vertices, f.faces, f.open_edges, f.volume_l, f.fit_mm, f.supported);
+    std::fflush(stdout);  // a row as soon as it is measured
   }
   std::printf("(ratio: wall time over the first row's; open: edges not shared by exactly two faces; fit: mean distance "
               "of the points to the mesh; <=2mm: share of the mesh's area within 2 mm of a point)\n");

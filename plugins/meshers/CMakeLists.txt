@@ -9,5 +9,5 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 include(${CGAL_MODULES_DIR}/CGAL_Eigen3_support.cmake)
 
 aom_add_plugin(aom_meshers
-  SOURCES mesher_support.cpp cgal_poisson.cpp cgal_advancing_front.cpp
+  SOURCES address_ordered_memory.cpp mesher_support.cpp cgal_poisson.cpp cgal_advancing_front.cpp
   LINK_LIBRARIES Eigen3::Eigen CGAL::CGAL CGAL::Eigen3_support)

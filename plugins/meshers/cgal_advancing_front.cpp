@@ -5,6 +5,7 @@
 // holes (unseen sides), unlike cgal_poisson. CGAL winds each part either
 // way; the faces are turned outwards (along the points' normals, else away
 // from the part's centroid).
+#include "address_ordered_memory.hpp"  // before CGAL: it sets CGAL_ALLOCATOR
 #include <array>
 #include <vector>
 
@@ -51,8 +52,11 @@ class CgalAdvancingFront final : public Mesher {
     for (const std::size_t i : kept) points.emplace_back(cloud.xyz[i].x(), cloud.xyz[i].y(), cloud.xyz[i].z());
     std::vector<Facet> facets;
     seedCgalRandom(context());
-    CGAL::advancing_front_surface_reconstruction(points.begin(), points.end(), std::back_inserter(facets),
-                                                 radius_ratio_bound_, beta_);
+    {
+      const AddressOrderedMemory memory;  // the triangulation's handles in allocation order
+      CGAL::advancing_front_surface_reconstruction(points.begin(), points.end(), std::back_inserter(facets),
+                                                   radius_ratio_bound_, beta_);
+    }
     if (facets.empty())
       throw Error(detail::who(context()) + ": no surface found through " + std::to_string(points.size()) +
                   " points (coplanar or too sparse?); raise radius_ratio_bound or mesh a denser model");

@@ -11,6 +11,7 @@
 // removed: the mesh is then open there rather than wrong. A cloud covering
 // the object stays closed (its vertices lie within a spacing of the points);
 // trim_distance 0 always keeps the closed surface.
+#include "address_ordered_memory.hpp"  // before CGAL: it sets CGAL_ALLOCATOR
 #include <array>
 #include <cmath>
 #include <unordered_map>
@@ -179,6 +180,9 @@ class CgalPoisson final : public Mesher {
 
   // CGAL's poisson_surface_reconstruction_delaunay, with Manifold_tag so that the result is closed.
   Mesh poisson(const std::vector<PointNormal>& points, double spacing) const {
+    // First, so that it outlives every CGAL object below; the returned
+    // Surface_mesh keeps its data in std::vectors, outside it.
+    const AddressOrderedMemory memory;
     Function function(points.begin(), points.end(), PointMap(), NormalMap());
     if (!function.compute_implicit_function())
       throw Error(detail::who(context()) + ": the Poisson solver failed on " + std::to_string(points.size()) +

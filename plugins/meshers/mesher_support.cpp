@@ -1,3 +1,4 @@
+#include "address_ordered_memory.hpp"  // before CGAL: it sets CGAL_ALLOCATOR
 #include "mesher_support.hpp"
 
 #include <algorithm>

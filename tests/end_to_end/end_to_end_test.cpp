@@ -39,17 +39,6 @@ std::string contents(const fs::path& file) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-/// Vertex and face counts from a PLY header.
-std::pair<long, long> plyElementCounts(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  long vertices = -1, faces = -1;
-  for (std::string line; std::getline(in, line) && line != "end_header";) {
-    if (line.rfind("element vertex ", 0) == 0) vertices = std::stol(line.substr(15));
-    if (line.rfind("element face ", 0) == 0) faces = std::stol(line.substr(13));
-  }
-  return {vertices, faces};
-}
-
 nlohmann::json metricsWithoutTimes(const fs::path& run) {
   nlohmann::json metrics;
   std::ifstream(run / "metrics.json") >> metrics;
@@ -78,16 +67,13 @@ TEST(EndToEnd, AKilledRunResumesToTheResultOfAnUninterruptedOne) {
   const CommandResult last = runAom("run --resume " + killed.string());
   ASSERT_EQ(last.exit_code, 0) << last.err;
 
-  for (const char* file : {"model.ply", "loops.csv", "tasks.csv", "registration_quality.csv", "poses.csv",
+  // mesh.ply too: CGAL's meshers break ties by handle address, and a resumed
+  // process's heap differs, so before they took their memory in allocation
+  // order (plugins/meshers/address_ordered_memory.hpp) the mesh could come
+  // out a few triangles apart.
+  for (const char* file : {"model.ply", "mesh.ply", "loops.csv", "tasks.csv", "registration_quality.csv", "poses.csv",
                            "truth_poses.csv", "obb.json", "voxel_map_loop1.bin"})
     EXPECT_TRUE(contents(whole / file) == contents(killed / file)) << file << " differs after resuming";
-  // CGAL's Delaunay-based meshers break some ties by memory address, which
-  // differs between a process that ran the whole job and one that resumed it:
-  // the same model can give a mesh a few triangles apart.
-  const auto [whole_vertices, whole_faces] = plyElementCounts(whole / "mesh.ply");
-  const auto [killed_vertices, killed_faces] = plyElementCounts(killed / "mesh.ply");
-  EXPECT_NEAR(double(killed_vertices), double(whole_vertices), 0.01 * double(whole_vertices));
-  EXPECT_NEAR(double(killed_faces), double(whole_faces), 0.01 * double(whole_faces));
   EXPECT_EQ(metricsWithoutTimes(whole), metricsWithoutTimes(killed));
   EXPECT_FALSE(fs::exists(killed / "checkpoint"));
   const std::string log = contents(killed / "aom.log");

@@ -3,6 +3,9 @@
 #include <sys/mman.h>
 
 #include <new>
+#include <string>
+
+#include <aom/errors.hpp>
 
 namespace aom::meshers {
 namespace {
@@ -11,7 +14,9 @@ thread_local AddressOrderedMemory* innermost = nullptr;
 
 AddressOrderedMemory::AddressOrderedMemory(std::size_t capacity) : capacity_(capacity) {
   void* reserved = mmap(nullptr, capacity, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
-  if (reserved == MAP_FAILED) throw std::bad_alloc();
+  if (reserved == MAP_FAILED)
+    throw Error("meshers: cannot reserve " + std::to_string(capacity >> 20) +
+                " MB of address space for CGAL's triangulations (is `ulimit -v` set?); lift the limit");
   base_ = static_cast<char*>(reserved);
   previous_ = innermost;
   innermost = this;
@@ -26,7 +31,7 @@ AddressOrderedMemory* AddressOrderedMemory::current() { return innermost; }
 
 void* AddressOrderedMemory::allocate(std::size_t bytes, std::size_t alignment) {
   const std::size_t start = (used_ + alignment - 1) / alignment * alignment;
-  if (start + bytes > capacity_ || start + bytes < start) throw std::bad_alloc();
+  if (start + bytes > capacity_ || start + bytes < start) throw std::bad_alloc();  // CGAL's own failure path
   used_ = start + bytes;
   return base_ + start;
 }

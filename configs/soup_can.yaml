@@ -31,3 +31,6 @@ features:
   # The label is the only cue for the turn: ASIFT on the full-resolution crop (the default 0.5 halves the
   # inliers, and loop 1 estimated 293 deg in 60 pushes: no complete model).
   image_scale: 1.0
+  # Every view from the start, as measured with this setting (default.yaml describes the horizontal
+  # views first).
+  roll_span_deg: 180

@@ -29,3 +29,7 @@ stability_checker:
   # Lying on its round side it rolls (as the cans): 22 mm refuses that.
   plugin: support_polygon
   min_margin: 0.022
+features:
+  # Every ASIFT view from the start (Yu & Morel): this texture gives few inliers in the horizontal views
+  # that default.yaml describes first (sugar box: 48 of 54 pairs fell below 30 and needed all views).
+  roll_span_deg: 180

@@ -11,3 +11,7 @@ pipeline:
   # closes across those 72 mm, so every support change leaves it standing as tall (upside down, 3.0) or on
   # its narrow side (2.3): the default limit of 1.5 would refuse all of them.
   max_height_ratio: 3.2
+features:
+  # Every ASIFT view from the start (Yu & Morel): this texture gives few inliers in the horizontal views
+  # that default.yaml describes first (sugar box: 48 of 54 pairs fell below 30 and needed all views).
+  roll_span_deg: 180

@@ -34,3 +34,7 @@ pipeline:
   # (loop 2 is cut short there: C 0.906/0.913).
   model_merge_outlier_filter: local
   model_smoothing_max_normal_deg: 45
+features:
+  # Every ASIFT view from the start (Yu & Morel): this texture gives few inliers in the horizontal views
+  # that default.yaml describes first (sugar box: 48 of 54 pairs fell below 30 and needed all views).
+  roll_span_deg: 180

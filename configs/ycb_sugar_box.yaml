@@ -13,3 +13,7 @@ push_planner:
   # A 50 mm push turned it 25-40 deg on a 94 mm face, too far for the keypoints (9-23 ASIFT inliers, identity
   # guesses, three frames in a row that did not register: loop 1 ended at 94 deg); 25 mm turns it ~13 deg.
   push_distance: 0.025
+features:
+  # Every ASIFT view from the start (Yu & Morel): this texture gives few inliers in the horizontal views
+  # that default.yaml describes first (sugar box: 48 of 54 pairs fell below 30 and needed all views).
+  roll_span_deg: 180

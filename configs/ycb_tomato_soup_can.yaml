@@ -31,3 +31,7 @@ pipeline:
   # 102 mm tall on 68 mm: it stands at 1.5 from the start and loop 1 turns it there; upside down (the
   # support change that shows its bottom) it stands the same, but the OBB's noise puts it just above 1.5.
   max_height_ratio: 1.8
+features:
+  # Every ASIFT view from the start (Yu & Morel): this texture gives few inliers in the horizontal views
+  # that default.yaml describes first (sugar box: 48 of 54 pairs fell below 30 and needed all views).
+  roll_span_deg: 180

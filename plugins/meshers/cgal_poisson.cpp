@@ -77,13 +77,14 @@ class CgalPoisson final : public Mesher {
     s.flag("use_input_normals", true, "use the cloud's normals when it has them (else always estimate)");
     s.real("trim_distance", 0.01, "m", "remove faces with a vertex farther than this from every point (invented surface); 0 keeps all")
         .range(0.0, 1.0);
-    // The Delaunay refinement of the input points is most of the time (the
-    // conjugate gradient converges early; the surface mesher is ~20 %). The
-    // default run's 127 k-point model (1.4 mm spacing) took 11 s unthinned;
-    // aom-bench-mesher on it: 2 mm cells 4.1 s, 3 mm 3.0 s, 4 mm 1.6 s, with
-    // the points' mean distance to the mesh 0.84, 0.86 and 1.04 mm and every
-    // face within 2 mm of a point: 3 mm costs nothing measurable.
-    s.real("input_cell", 0.003, "m",
+    // Poisson's time is its Delaunay refinement and surface mesher, both
+    // driven by the input points. aom-bench-mesher on the default run's
+    // 128 k-point model (1.4 mm spacing; the truth is a 3.915 l box): 2 mm
+    // cells 5.9 s, 3 mm 3.4 s, 4 mm 1.8 s; enclosed volume 3.846, 3.837 and
+    // 3.903 l; the points' mean distance to the mesh 0.85, 0.88 and 1.07 mm
+    // (that includes the points' own noise); every face within 2 mm of a
+    // point. 4 mm halves the time and keeps the box's volume best.
+    s.real("input_cell", 0.004, "m",
            "keep one point per cell of this size before reconstructing (CGAL grid_simplify_point_set); the "
            "output's resolution still follows the whole cloud's spacing; 0 keeps all")
         .range(0.0, 0.05);

@@ -1,6 +1,7 @@
 #include "feature_cache.hpp"
 
 #include <cstring>
+#include <iterator>
 
 namespace aom::opencv_features {
 
@@ -13,17 +14,20 @@ bool sameMask(const cv::Mat& a, const cv::Mat& b) {
 
 }  // namespace
 
-const FrameFeatures* FeatureCache::find(const std::vector<std::uint8_t>& rgb, const cv::Mat& usable_mask) const {
+const FrameFeatures* FeatureCache::find(const std::vector<std::uint8_t>& rgb, const cv::Mat& usable_mask,
+                                        int stage) const {
   for (const Entry& entry : entries_)
-    if (entry.rgb == rgb && sameMask(entry.usable_mask, usable_mask)) return &entry.features;
+    if (entry.stage == stage && entry.rgb == rgb && sameMask(entry.usable_mask, usable_mask)) return &entry.features;
   return nullptr;
 }
 
-void FeatureCache::store(const std::vector<std::uint8_t>& rgb, const cv::Mat& usable_mask,
+void FeatureCache::store(const std::vector<std::uint8_t>& rgb, const cv::Mat& usable_mask, int stage,
                          const FrameFeatures& features) {
   if (capacity_ == 0) return;
-  entries_.push_front({rgb, usable_mask.clone(), {features.keypoints, features.descriptors.clone()}});
-  while (entries_.size() > capacity_) entries_.pop_back();
+  entries_.push_front({stage, rgb, usable_mask.clone(), {features.keypoints, features.descriptors.clone()}});
+  std::size_t of_stage = 0;
+  for (auto entry = entries_.begin(); entry != entries_.end();)
+    entry = entry->stage == stage && ++of_stage > capacity_ ? entries_.erase(entry) : std::next(entry);
 }
 
 }  // namespace aom::opencv_features

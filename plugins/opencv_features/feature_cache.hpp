@@ -14,19 +14,21 @@ class FeatureCache {
  public:
   explicit FeatureCache(std::size_t capacity) : capacity_(capacity) {}
 
-  /// Features of exactly this image and usable mask, or nullptr. Inputs are
-  /// compared byte for byte: no hash, so no collision can return wrong features.
-  const FrameFeatures* find(const std::vector<std::uint8_t>& rgb, const cv::Mat& usable_mask) const;
-  /// Remembers `features`, forgetting the oldest entry beyond the capacity.
-  void store(const std::vector<std::uint8_t>& rgb, const cv::Mat& usable_mask, const FrameFeatures& features);
+  /// Features of exactly this image and usable mask from detector `stage`
+  /// (see OpenCvMatcher), or nullptr. Inputs are compared byte for byte: no
+  /// hash, so no collision can return wrong features.
+  const FrameFeatures* find(const std::vector<std::uint8_t>& rgb, const cv::Mat& usable_mask, int stage) const;
+  /// Remembers `features`, forgetting the oldest entry of the stage beyond the capacity.
+  void store(const std::vector<std::uint8_t>& rgb, const cv::Mat& usable_mask, int stage, const FrameFeatures& features);
 
  private:
   struct Entry {
+    int stage = 0;
     std::vector<std::uint8_t> rgb;
     cv::Mat usable_mask;
     FrameFeatures features;
   };
-  std::size_t capacity_;
+  std::size_t capacity_;  // per stage
   std::deque<Entry> entries_;  // newest first
 };
 

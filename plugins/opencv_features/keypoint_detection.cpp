@@ -139,4 +139,15 @@ FrameFeatures detectFeatures(cv::Feature2D& detector, const cv::Mat& grey, const
   return features;
 }
 
+FrameFeatures combined(const FrameFeatures& a, const FrameFeatures& b) {
+  if (a.keypoints.empty()) return {b.keypoints, b.descriptors.clone()};
+  if (b.keypoints.empty()) return {a.keypoints, a.descriptors.clone()};
+  FrameFeatures both;
+  both.keypoints = a.keypoints;
+  both.keypoints.insert(both.keypoints.end(), b.keypoints.begin(), b.keypoints.end());
+  cv::vconcat(a.descriptors, b.descriptors, both.descriptors);
+  sortCanonically(both);
+  return both;
+}
+
 }  // namespace aom::opencv_features

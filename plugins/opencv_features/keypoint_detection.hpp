@@ -36,4 +36,8 @@ cv::Mat greyImage(const RgbdFrame& frame);
 FrameFeatures detectFeatures(cv::Feature2D& detector, const cv::Mat& grey, const cv::Mat& mask, int crop_margin,
                              double image_scale = 1.0);
 
+/// The keypoints of both, in the canonical order: what one detector whose
+/// views are those of `a`'s and `b`'s detectors together would have found.
+FrameFeatures combined(const FrameFeatures& a, const FrameFeatures& b);
+
 }  // namespace aom::opencv_features

@@ -90,14 +90,19 @@ void OpenCvMatcher::onConfigure(const Params& params, Context& context) {
   ransac_.iterations = int(params.integer("ransac_iterations"));
   cache_ = FeatureCache(std::size_t(params.integer("cached_frames")));
   detector_ = createDetector(params);
+  more_views_ = createMoreViews(params);
+  if (params.has("more_views_below_inliers")) more_views_below_inliers_ = int(params.integer("more_views_below_inliers"));
 }
 
-FrameFeatures OpenCvMatcher::describe(const RgbdFrame& frame, const ImageMask& mask, const char* which) {
+FrameFeatures OpenCvMatcher::describe(const RgbdFrame& frame, const ImageMask& mask, const char* which, int stage) {
   const cv::Mat usable = usableObjectMask(frame, mask, which);
   if (cv::countNonZero(usable) == 0) return {};
-  if (const FrameFeatures* known = cache_.find(frame.rgb, usable)) return *known;
-  FrameFeatures features = detectFeatures(*detector_, greyImage(frame), usable, crop_margin_, image_scale_);
-  cache_.store(frame.rgb, usable, features);
+  if (const FrameFeatures* known = cache_.find(frame.rgb, usable, stage)) return *known;
+  FrameFeatures features =
+      stage == 0 ? detectFeatures(*detector_, greyImage(frame), usable, crop_margin_, image_scale_)
+                 : combined(describe(frame, mask, which, 0),
+                            detectFeatures(*more_views_, greyImage(frame), usable, crop_margin_, image_scale_));
+  cache_.store(frame.rgb, usable, stage, features);
   return features;
 }
 
@@ -122,9 +127,20 @@ InitialGuess OpenCvMatcher::doEstimate(const RgbdFrame& previous, const ImageMas
 
 InitialGuess OpenCvMatcher::estimateWithOpenCv(const RgbdFrame& previous, const ImageMask& previous_mask,
                                                const RgbdFrame& current, const ImageMask& current_mask) {
+  const InitialGuess first = estimateAt(0, previous, previous_mask, current, current_mask);
+  if (more_views_ == nullptr || first.inliers >= more_views_below_inliers_) return first;
+  InitialGuess more = estimateAt(1, previous, previous_mask, current, current_mask);
+  log().debug(std::to_string(first.inliers) + " inliers from the first views, below more_views_below_inliers " +
+              std::to_string(more_views_below_inliers_) + "; " + std::to_string(more.inliers) + " with the more views");
+  // More keypoints can also lose matches (a closer second best fails the ratio test).
+  return more.inliers >= first.inliers ? more : first;
+}
+
+InitialGuess OpenCvMatcher::estimateAt(int stage, const RgbdFrame& previous, const ImageMask& previous_mask,
+                                       const RgbdFrame& current, const ImageMask& current_mask) {
   InitialGuess guess;
-  const FrameFeatures a = describe(previous, previous_mask, "previous");
-  const FrameFeatures b = describe(current, current_mask, "current");
+  const FrameFeatures a = describe(previous, previous_mask, "previous", stage);
+  const FrameFeatures b = describe(current, current_mask, "current", stage);
   guess.keypoints_previous = int(a.keypoints.size());
   guess.keypoints_current = int(b.keypoints.size());
   if (a.keypoints.empty() || b.keypoints.empty())

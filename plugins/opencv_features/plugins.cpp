@@ -5,6 +5,7 @@
 #include <cmath>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <opencv2/features2d.hpp>
 
@@ -109,6 +110,14 @@ class AsiftMatcher final : public OpenCvMatcher {
         .range(1.01, 4.0);
     s.real("rotate_step_base", 72.0, "deg", "rotation step at tilt t is rotate_step_base / t (72 in Yu & Morel)")
         .range(10.0, 180.0);
+    s.real("roll_span_deg", 180.0, "deg",
+           "the views described first: tilt directions (rolls) within +-span/2 of the image's x axis (180: every "
+           "direction, as Yu & Morel). Turning about the table normal foreshortens the faces mostly along x")
+        .range(0.0, 180.0);
+    s.integer("more_views_below_inliers", 30, "",
+              "when the first views give a pair fewer inliers than this, both frames are also described in the "
+              "other views of the full set and the pair is matched again (only with roll_span_deg below 180)")
+        .range(0, 100000);
     declareSiftParameters(s, " per simulated view");
     declareSharedParameters(s, kSiftCropMargin, true, kAsiftImageScale);
     return s;
@@ -132,12 +141,36 @@ class AsiftMatcher final : public OpenCvMatcher {
       throw ConfigError("max_tilt", std::to_string(max_tilt) + " with tilt_step " + number(tilt_step) +
                                         " gives a highest tilt of " + number(highest) + ", above " +
                                         std::to_string(int(kMaxTilt)) + "; lower max_tilt or tilt_step");
-    return cv::AffineFeature::create(createSift(params), max_tilt, min_tilt, float(tilt_step),
-                                     float(params.real("rotate_step_base")));
+    return viewsOf(params, true);
+  }
+
+  cv::Ptr<cv::Feature2D> createMoreViews(const Params& params) const override {
+    cv::Ptr<cv::AffineFeature> rest = viewsOf(params, false);
+    std::vector<float> tilts, rolls;
+    rest->getViewParams(tilts, rolls);
+    return tilts.empty() ? nullptr : rest;
   }
 
  private:
   static constexpr double kMaxTilt = 16.0;
+
+  /// Yu & Morel's views whose roll (tilt direction, 0-180 deg; 0 and 180
+  /// both foreshorten along x) lies within roll_span_deg / 2 of the x axis
+  /// (`within`), or the others. The two sets together are the full set.
+  static cv::Ptr<cv::AffineFeature> viewsOf(const Params& params, bool within) {
+    cv::Ptr<cv::AffineFeature> asift =
+        cv::AffineFeature::create(createSift(params), int(params.integer("max_tilt")), int(params.integer("min_tilt")),
+                                  float(params.real("tilt_step")), float(params.real("rotate_step_base")));
+    const double half_span = 0.5 * params.real("roll_span_deg") + 1e-3;
+    std::vector<float> tilts, rolls, kept_tilts, kept_rolls;
+    asift->getViewParams(tilts, rolls);
+    for (std::size_t i = 0; i < tilts.size(); ++i) {
+      const double from_x = std::min<double>(rolls[i], 180.0 - rolls[i]);
+      if ((from_x <= half_span) == within) kept_tilts.push_back(tilts[i]), kept_rolls.push_back(rolls[i]);
+    }
+    asift->setViewParams(kept_tilts, kept_rolls);
+    return asift;
+  }
 };
 
 /// ORB: binary descriptors, brute-force Hamming matching. Fast; weak under

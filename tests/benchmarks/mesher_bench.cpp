@@ -142,6 +142,9 @@ int main(int argc, char** argv) {
       {"cgal_poisson", "input_cell: 0.004"},
       {"cgal_poisson", "input_cell: 0.005"},
       {"cgal_poisson", "sm_distance: 0.75"},
+      {"cgal_poisson", "sm_distance: 0.5"},
+      {"cgal_poisson", "input_cell: 0.004, sm_distance: 0.75"},
+      {"cgal_poisson", "input_cell: 0.0035, sm_distance: 0.5"},
       {"cgal_poisson", "sm_radius: 60"},
       };
   std::printf("%-46s %7s %7s %6s %8s %8s %6s %9s %7s %7s\n", "mesher", "wall s", "cpu s", "ratio", "vertices", "faces",

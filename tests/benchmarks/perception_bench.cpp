@@ -303,10 +303,17 @@ void printRegistration(const std::vector<MethodFigures>& methods, std::size_t pa
 
 void compareFeatures(const std::vector<TruthFrame>& frames) {
   std::printf("\n== feature plugins: consecutive frame pairs, time and inliers (medians)\n");
-  std::printf("%-34s %9s %9s %9s %10s %10s\n", "plugin", "cpu ms", "wall ms", "inliers", "rot deg", "trans mm");
+  std::printf("%-40s %9s %9s %9s %10s %10s %10s %10s\n", "plugin", "cpu ms", "wall ms", "inliers", "rot deg",
+              "trans mm", "icp rot", "icp mm");
+  // What the guess is for: ICP (the default registration) from it.
+  const auto icp_host = hostOf(slot("registration", "icp_color_point_to_plane"));
+  Registration* icp = instanceOf<Registration>(icp_host);
   const std::vector<std::pair<std::string, std::string>> variants = {
       {"asift", ""},
       {"asift", "max_tilt: 3"},
+      {"asift", "roll_span_deg: 0, more_views_below_inliers: 0"},
+      {"asift", "roll_span_deg: 0, more_views_below_inliers: 30"},
+      {"asift", "roll_span_deg: 0, more_views_below_inliers: 100000"},
       {"asift", "image_scale: 1.0"},
       {"asift", "image_scale: 0.35"},
       {"asift", "flann_checks: 32"},
@@ -319,10 +326,10 @@ void compareFeatures(const std::vector<TruthFrame>& frames) {
     const auto host = hostOf("features: {plugin: " + plugin + (keys.empty() ? "" : ", " + keys) + "}\n");
     FeatureMatcher* matcher = instanceOf<FeatureMatcher>(host);
     if (matcher == nullptr) {
-      std::printf("%-34s not built\n", label.c_str());
+      std::printf("%-40s not built\n", label.c_str());
       continue;
     }
-    std::vector<double> cpu, wall, inliers, rotation, translation;
+    std::vector<double> cpu, wall, inliers, rotation, translation, icp_rotation, icp_translation;
     for (std::size_t i = 0; i + 1 < frames.size(); ++i) {
       const TruthFrame &a = frames[i], &b = frames[i + 1];
       InitialGuess g;
@@ -333,9 +340,13 @@ void compareFeatures(const std::vector<TruthFrame>& frames) {
       inliers.push_back(g.inliers);
       rotation.push_back(test::rotationErrorDeg(g.T_previous_current, truth));
       translation.push_back(1e3 * test::translationError(g.T_previous_current, truth));
+      if (icp == nullptr) continue;
+      const RegistrationResult r = icp->align(b.object_W, a.object_W, g.T_previous_current);
+      icp_rotation.push_back(test::rotationErrorDeg(r.T_target_source, truth));
+      icp_translation.push_back(1e3 * test::translationError(r.T_target_source, truth));
     }
-    std::printf("%-34s %9.2f %9.2f %9.0f %10.3f %10.2f\n", label.c_str(), median(cpu), median(wall), median(inliers),
-                median(rotation), median(translation));
+    std::printf("%-40s %9.2f %9.2f %9.0f %10.3f %10.2f %10.3f %10.2f\n", label.c_str(), median(cpu), median(wall),
+                median(inliers), median(rotation), median(translation), median(icp_rotation), median(icp_translation));
   }
 }
 

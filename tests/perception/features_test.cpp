@@ -230,6 +230,37 @@ TEST(AsiftFeatures, ReusingTheFeaturesOfASharedFrameChangesNothing) {
   expectGoodMotion(reused.guess, truth, 20);
 }
 
+// roll_span_deg splits Yu & Morel's views in two; a pair whose first views
+// give too few inliers is described in the others too. The two sets together
+// must be exactly the full set: the same keypoints, so the same guess.
+TEST(AsiftViewSchedule, TheFirstViewsAndTheMoreViewsTogetherAreTheFullSet) {
+  PluginHost full(configOf("asift"));
+  PluginHost split(configOf("asift", "roll_span_deg: 0, more_views_below_inliers: 100000"));
+  const Pose3 truth = trueMotion(milkBoxAt(0), milkBoxAt(15));
+  const Timed a = estimateTimed(full.get<FeatureMatcher>(), milkBoxAt(0), milkBoxAt(15));
+  const Timed b = estimateTimed(split.get<FeatureMatcher>(), milkBoxAt(0), milkBoxAt(15));
+  report("asift", "0 -> 15 all views", a, truth);
+  report("asift", "0 -> 15 split views", b, truth);
+  EXPECT_EQ(a.guess.keypoints_previous, b.guess.keypoints_previous);
+  EXPECT_EQ(a.guess.keypoints_current, b.guess.keypoints_current);
+  EXPECT_EQ(a.guess.matches, b.guess.matches);
+  EXPECT_EQ(a.guess.inliers, b.guess.inliers);
+  EXPECT_EQ(a.guess.T_previous_current.matrix(), b.guess.T_previous_current.matrix());
+}
+
+// The horizontal views alone: fewer keypoints, still the true motion 15 deg
+// apart (a box turning about the table normal foreshortens its faces along x).
+TEST(AsiftViewSchedule, TheHorizontalViewsAloneGiveTheTrueMotionWithFewerKeypoints) {
+  PluginHost full(configOf("asift"));
+  PluginHost horizontal(configOf("asift", "roll_span_deg: 0, more_views_below_inliers: 0"));
+  const Pose3 truth = trueMotion(milkBoxAt(0), milkBoxAt(15));
+  const Timed a = estimateTimed(full.get<FeatureMatcher>(), milkBoxAt(0), milkBoxAt(15));
+  const Timed b = estimateTimed(horizontal.get<FeatureMatcher>(), milkBoxAt(0), milkBoxAt(15));
+  report("asift", "0 -> 15 horizontal", b, truth);
+  EXPECT_LT(b.guess.keypoints_previous, a.guess.keypoints_previous / 2);
+  expectGoodMotion(b.guess, truth, 20);
+}
+
 // image_scale detects in a shrunk crop and maps the keypoints back: a wrong
 // mapping would look depth up at the wrong pixels and give 3-D pairs that are
 // not the same object point. asift defaults to 0.5, sift to 1.0; each is run

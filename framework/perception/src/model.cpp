@@ -90,7 +90,7 @@ PointCloud smoothSurface(const PointCloud& cloud, double radius, int polynomial_
                             std::to_string(polynomial_order));
   pcl::PointCloud<pcl::PointXYZ>::Ptr points(new pcl::PointCloud<pcl::PointXYZ>);
   for (const auto& p : cloud.xyz) points->push_back({p.x(), p.y(), p.z()});
-  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree(false);  // the weighted sums need no order: unsorted radius searches are cheaper
   tree.setInputCloud(points);
   PointCloud out = cloud;
   if (!out.hasNormals()) out.normals.assign(cloud.size(), Eigen::Vector3f::UnitZ());

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <future>
 #include <numeric>
 #include <sstream>
 
@@ -102,6 +103,7 @@ class Pipeline::Impl {
     start_ = Clock::now();
     if (checkpoints_.resume) restoreCheckpoint();
     if (!stopped_) runLoops();
+    waitForQuality();
     Result result = result_;
     result.loops = loops_;
     {
@@ -331,6 +333,10 @@ class Pipeline::Impl {
     error(record.frames.front().T_L, record.frames.back().T_L, record.closure_after_deg, record.closure_after_mm);
   }
 
+  /// Fig. 6 is an output only: its K = 100 searches run on a second thread
+  /// while the loop is merged and the support change planned and made (the
+  /// physics leaves a core free), and end before the next checkpoint, which
+  /// records registration_quality.csv's length.
   void writeQuality(const LoopRecord& record) {
     const PhaseTimer timer(phases_, "quality");
     std::vector<PointCloud> before, after;
@@ -338,7 +344,23 @@ class Pipeline::Impl {
       before.push_back(perception::transformed(f.object_W, f.T_L_odometry));
       after.push_back(perception::transformed(f.object_W, f.T_L));
     }
-    outputs_.writeRegistrationQuality(record.loop, before, after);
+    waitForQuality();
+    quality_ = std::async(std::launch::async, [this, loop = record.loop, before = std::move(before),
+                                               after = std::move(after)] {
+      outputs_.writeRegistrationQuality(loop, before, after);
+    });
+  }
+
+  /// The quality figures of the last closed loop, written. A failure to write
+  /// them costs the figures, not the run.
+  void waitForQuality() {
+    if (!quality_.valid()) return;
+    const PhaseTimer timer(phases_, "quality");
+    try {
+      quality_.get();
+    } catch (const Error& error) {
+      log_.warn(std::string("registration_quality.csv and its histograms were not written: ") + error.what());
+    }
   }
 
   // ------------------------------------------------------------ outer loop
@@ -539,6 +561,7 @@ class Pipeline::Impl {
 
   /// Everything the loops need to go on, after the step just done.
   void checkpoint() {
+    waitForQuality();
     if (!checkpoints_.enabled) return;
     const PhaseTimer timer(phases_, "checkpoint");
     const auto started = Clock::now();
@@ -643,6 +666,7 @@ class Pipeline::Impl {
   PointCloud model_M_;
   int model_merges_ = 0;          ///< loops merged into model_M_ (names its checkpoint file)
   int model_merges_written_ = 0;
+  std::future<void> quality_;  ///< the last closed loop's quality figures being written (writeQuality)
 };
 
 Pipeline::Pipeline(const Plugins& plugins, const Settings& settings, core::RunLog& log, std::string run_directory,

@@ -11,6 +11,7 @@
 #include <pcl/search/kdtree.h>
 #include <pcl/segmentation/extract_clusters.h>
 
+#include <aom/parallel.hpp>
 #include <aom/segmenter.hpp>
 
 namespace aom::plugins {
@@ -185,8 +186,13 @@ class TableCluster final : public Segmenter {
       result.object_W.xyz.push_back(points[std::size_t(pixel)]);
       result.object_W.rgb.push_back({frame.rgb[3 * pixel], frame.rgb[3 * pixel + 1], frame.rgb[3 * pixel + 2]});
       result.object_W.pixel.push_back(pixel);
-      if (normal_k_ > 0) result.object_W.normals.push_back(windowNormal(K, points, label, id, pixel, frame.T_W_C.translation()));
       sum += points[std::size_t(pixel)].cast<double>();
+    }
+    if (normal_k_ > 0) {  // each normal reads the grid and writes its own slot: any split gives the same normals
+      result.object_W.normals.resize(best.size());
+      parallelFor(best.size(), [&](std::size_t i) {
+        result.object_W.normals[i] = windowNormal(K, points, label, id, best[i], frame.T_W_C.translation());
+      });
     }
     result.centroid_W = sum / double(best.size());
     last_centre_ = result.centroid_W;

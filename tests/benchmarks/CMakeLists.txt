@@ -47,6 +47,15 @@ if(TARGET aom_planning)
   endforeach()
 endif()
 
+# aom-bench-model [MODEL_PLY]: the model's outlier removal against PCL's.
+if(TARGET aom_evaluation AND TARGET aom_perception)
+  find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree filters)
+  add_executable(aom-bench-model model_bench.cpp)
+  target_include_directories(aom-bench-model PRIVATE ${PROJECT_SOURCE_DIR}/tests/support ${PCL_INCLUDE_DIRS})
+  target_compile_definitions(aom-bench-model PRIVATE ${PCL_DEFINITIONS})
+  target_link_libraries(aom-bench-model PRIVATE aom_perception aom_evaluation aom::framework ${PCL_LIBRARIES})
+endif()
+
 # aom-bench-mesher MODEL_PLY: the meshers and cgal_poisson's speed keys on
 # one model (a run folder's model.ply), with times as ratios of the default.
 if(TARGET aom_evaluation)

@@ -25,6 +25,7 @@
 #include <aom/evaluation/metrics.hpp>
 #include <aom/mesher.hpp>
 
+#include "noisy_box.hpp"
 #include "plugin_host.hpp"
 
 namespace {
@@ -98,27 +99,6 @@ Figures measure(Mesher& mesher, const PointCloud& cloud) {
   return best;
 }
 
-/// The surface of an axis-aligned box centred on the origin, a point every
-/// `spacing` on each face, pushed along its outward normal by N(0, noise).
-PointCloud noisyBox(const Eigen::Vector3f& size, float spacing, float noise) {
-  std::mt19937 rng(1);
-  std::normal_distribution<float> offset(0.0f, noise);
-  PointCloud cloud;
-  for (int axis = 0; axis < 3; ++axis)
-    for (const float side : {-1.0f, 1.0f}) {
-      const int u = (axis + 1) % 3, v = (axis + 2) % 3;
-      for (float a = -size[u] / 2; a <= size[u] / 2; a += spacing)
-        for (float b = -size[v] / 2; b <= size[v] / 2; b += spacing) {
-          Eigen::Vector3f normal = Eigen::Vector3f::Zero(), p;
-          normal[axis] = side;
-          p[axis] = side * size[axis] / 2, p[u] = a, p[v] = b;
-          cloud.xyz.push_back(p + offset(rng) * normal);
-          cloud.normals.push_back(normal);
-        }
-    }
-  return cloud;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -129,7 +109,7 @@ int main(int argc, char** argv) {
   PointCloud cloud;
   const std::string source = argc == 2 ? argv[1] : "a 95 x 65 x 195 mm box, 1.4 mm apart, 0.5 mm noise";
   try {
-    cloud = argc == 2 ? evaluation::readPlyCloud(argv[1]) : noisyBox({0.095f, 0.065f, 0.195f}, 0.0014f, 0.0005f);
+    cloud = argc == 2 ? evaluation::readPlyCloud(argv[1]) : test::noisyBox({0.095f, 0.065f, 0.195f}, 0.0014f, 0.0005f);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return 1;

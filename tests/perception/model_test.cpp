@@ -54,7 +54,8 @@ TEST(ModelFusion, StatisticalOutlierRemovalDropsStrayPoints) {
 
 // The parallel filter is PCL's rule for rule: the same points survive, in
 // the same order, on a noisy sphere with strays around it.
-TEST(ModelFusion, StatisticalOutlierRemovalKeepsExactlyWhatPclKeeps) {
+/// A noisy sphere shell with stray points around it.
+PointCloud shellWithStrays() {
   std::mt19937 rng(5);
   std::normal_distribution<float> noise(0.0f, 0.001f);
   std::uniform_real_distribution<float> stray(-0.1f, 0.1f);
@@ -64,21 +65,41 @@ TEST(ModelFusion, StatisticalOutlierRemovalKeepsExactlyWhatPclKeeps) {
     cloud.xyz.push_back(d * (0.05f + noise(rng)));
   }
   for (int i = 0; i < 300; ++i) cloud.xyz.push_back({stray(rng), stray(rng), stray(rng)});
-  cloud.rgb.assign(cloud.size(), {1, 2, 3});
-  for (const auto& [neighbours, ratio] : {std::pair{20, 2.0}, std::pair{50, 1.0}, std::pair{8, 0.5}}) {
-    pcl::PointCloud<pcl::PointXYZ>::Ptr points(new pcl::PointCloud<pcl::PointXYZ>);
-    for (const auto& p : cloud.xyz) points->push_back({p.x(), p.y(), p.z()});
-    pcl::StatisticalOutlierRemoval<pcl::PointXYZ> filter;
-    filter.setInputCloud(points);
-    filter.setMeanK(neighbours);
-    filter.setStddevMulThresh(ratio);
-    pcl::Indices pcl_kept;
-    filter.filter(pcl_kept);
-    const PointCloud kept = perception::removeStatisticalOutliers(cloud, neighbours, ratio);
-    ASSERT_EQ(kept.size(), pcl_kept.size()) << neighbours << " neighbours, ratio " << ratio;
-    for (std::size_t i = 0; i < kept.size(); ++i) ASSERT_EQ(kept.xyz[i], cloud.xyz[std::size_t(pcl_kept[i])]) << i;
-    EXPECT_EQ(kept.rgb.size(), kept.size());
-    EXPECT_LT(kept.size(), cloud.size() - 200) << "most strays are dropped";
+  return cloud;
+}
+
+/// A 2 mm grid (as a fused model: many neighbours at exactly equal
+/// distances), some points twice, strays above it and one 5 m away.
+PointCloud gridWithTiesAndAFarPoint() {
+  PointCloud cloud = grid(120, 0.002);
+  for (int i = 0; i < 60; ++i) cloud.xyz.push_back(cloud.xyz[std::size_t(i * 97)]);
+  for (int i = 0; i < 40; ++i) cloud.xyz.emplace_back(0.003f * float(i), 0.11f, 0.01f + 0.002f * float(i % 5));
+  cloud.xyz.emplace_back(5.0f, -3.0f, 2.0f);
+  return cloud;
+}
+
+// The searches run on NeighbourGrid, not PCL's kd-tree: the kept points must
+// be PCL's, one for one, including where distances tie.
+TEST(ModelFusion, StatisticalOutlierRemovalKeepsExactlyWhatPclKeeps) {
+  // Strays each filter drops at least: the grid's far point stretches the
+  // deviation so far that only it goes.
+  for (auto [cloud, strays] : {std::pair{shellWithStrays(), 200}, std::pair{gridWithTiesAndAFarPoint(), 1}}) {
+    cloud.rgb.assign(cloud.size(), {1, 2, 3});
+    for (const auto& [neighbours, ratio] : {std::pair{20, 2.0}, std::pair{50, 1.0}, std::pair{8, 0.5}}) {
+      pcl::PointCloud<pcl::PointXYZ>::Ptr points(new pcl::PointCloud<pcl::PointXYZ>);
+      for (const auto& p : cloud.xyz) points->push_back({p.x(), p.y(), p.z()});
+      pcl::StatisticalOutlierRemoval<pcl::PointXYZ> filter;
+      filter.setInputCloud(points);
+      filter.setMeanK(neighbours);
+      filter.setStddevMulThresh(ratio);
+      pcl::Indices pcl_kept;
+      filter.filter(pcl_kept);
+      const PointCloud kept = perception::removeStatisticalOutliers(cloud, neighbours, ratio);
+      ASSERT_EQ(kept.size(), pcl_kept.size()) << cloud.size() << " points, " << neighbours << " neighbours, ratio " << ratio;
+      for (std::size_t i = 0; i < kept.size(); ++i) ASSERT_EQ(kept.xyz[i], cloud.xyz[std::size_t(pcl_kept[i])]) << i;
+      EXPECT_EQ(kept.rgb.size(), kept.size());
+      EXPECT_LE(kept.size(), cloud.size() - strays) << "strays are dropped";
+    }
   }
 }
 

@@ -16,6 +16,7 @@
 
 #include "aom/perception/model.hpp"
 #include "aom/perception/quality.hpp"
+#include "neighbour_grid.hpp"
 
 namespace aom::perception {
 
@@ -137,23 +138,20 @@ PointCloud smoothSurface(const PointCloud& cloud, double radius, int polynomial_
 // PCL's StatisticalOutlierRemoval, rule for rule (k + 1 nearest with the
 // point itself first, the mean of the k distances, the threshold mean +
 // std_ratio x sample deviation, keep distance <= threshold), with the
-// searches in parallel: PCL's filter is single-threaded, and with three
-// calls a run on 60-130 k points it was the largest framework phase
-// (merge, 2.0 s of the default run). ModelFusion.StatisticalOutlierRemoval-
-// KeepsExactlyWhatPclKeeps compares the two.
+// searches in parallel and on a grid (NeighbourGrid): PCL's filter is
+// single-threaded, and with three calls a run on 100-130 k points it was the
+// largest framework phase (merge, 2.0 s of the default run).
+// ModelFusion.StatisticalOutlierRemovalKeepsExactlyWhatPclKeeps compares the two.
 PointCloud removeStatisticalOutliers(const PointCloud& cloud, int neighbours, double std_ratio) {
   if (int(cloud.size()) <= neighbours) return cloud;
-  pcl::PointCloud<pcl::PointXYZ>::Ptr points(new pcl::PointCloud<pcl::PointXYZ>);
-  for (const auto& p : cloud.xyz) points->push_back({p.x(), p.y(), p.z()});
-  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
-  tree.setInputCloud(points);
+  const std::size_t count = std::size_t(neighbours) + 1;
+  const NeighbourGrid grid(cloud.xyz, NeighbourGrid::cellFor(cloud.xyz, count));
   std::vector<float> mean_distance(cloud.size(), 0.0f);
   parallelFor(cloud.size(), [&](std::size_t i) {
-    thread_local std::vector<int> indices;
-    thread_local std::vector<float> squared;
-    if (tree.nearestKSearch(points->at(i), neighbours + 1, indices, squared) == 0) return;
+    thread_local std::vector<float> squared, scratch;
+    grid.nearestSquared(cloud.xyz[i], count, squared, scratch);
     double sum = 0.0;
-    for (int k = 1; k < neighbours + 1; ++k) sum += std::sqrt(squared[std::size_t(k)]);
+    for (std::size_t k = 1; k < squared.size(); ++k) sum += std::sqrt(squared[k]);
     mean_distance[i] = float(sum / neighbours);
   });
   double sum = 0.0, squares = 0.0;

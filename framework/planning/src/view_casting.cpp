@@ -7,6 +7,9 @@
 
 #include <algorithm>
 #include <string>
+#include <thread>
+
+#include <aom/parallel.hpp>
 
 #include <aom/errors.hpp>
 
@@ -115,9 +118,25 @@ void checkInputs(const std::vector<VirtualView>& views, const Eigen::Vector4d& p
 
 ViewHits castViews(const VoxelMap& map, const std::vector<VirtualView>& views, const Eigen::Vector4d& clip_plane_G) {
   checkInputs(views, clip_plane_G);
-  Counter counter{map.data().data(), std::vector<std::uint8_t>(map.data().size(), 0), {}};
-  for (const VirtualView& view : views) castView(map, view, clip_plane_G, counter);
-  return counter.hits;
+  // The views on all cores, each worker with its own bitmap of voxels hit;
+  // distinct voxels are counted on the union, so any split gives the same hits.
+  const std::size_t workers = std::max<std::size_t>(1, std::min<std::size_t>(views.size(), std::thread::hardware_concurrency()));
+  const std::uint8_t* states = map.data().data();
+  std::vector<Counter> counters(workers, Counter{states, std::vector<std::uint8_t>(map.data().size(), 0), {}});
+  parallelFor(
+      workers,
+      [&](std::size_t w) {
+        for (std::size_t v = w; v < views.size(); v += workers) castView(map, views[v], clip_plane_G, counters[w]);
+      },
+      1);
+  ViewHits hits;
+  for (const Counter& c : counters) hits.rays += c.hits.rays;
+  for (std::size_t n = 0; n < map.data().size(); ++n) {
+    bool seen = false;
+    for (const Counter& c : counters) seen |= c.seen[n] != 0;
+    if (seen) (states[n] == kOccupied ? hits.occupied : hits.ocplane) += 1;
+  }
+  return hits;
 }
 
 }  // namespace aom::planning

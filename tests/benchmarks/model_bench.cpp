@@ -1,6 +1,7 @@
 // aom-bench-model: the model's statistical outlier removal (20 neighbours,
 // 2 standard deviations, as after every loop's merge) against PCL's
-// StatisticalOutlierRemoval on the same cloud, with the kept points compared.
+// StatisticalOutlierRemoval on the same cloud, with the kept points
+// compared; and the final smoothing's time (6 mm, as the default run).
 // Usage:
 //   aom-bench-model [RUN_DIR/model.ply]
 // Without a file (as `make bench` runs it): a 95 x 65 x 195 mm box sampled
@@ -80,6 +81,9 @@ int main(int argc, char** argv) {
               pcl_kept.size());
   std::printf("%-58s %8.3f %8.3f %8zu\n", "aom removeStatisticalOutliers (NeighbourGrid, all cores)", ours.wall_s,
               ours.cpu_s, kept.size());
+  const Timing smoothing = fastestOfThree([&] { perception::smoothSurface(cloud, 0.006, 1, 180.0); });
+  std::printf("%-58s %8.3f %8.3f\n", "aom smoothSurface, 6 mm (NeighbourGrid, all cores)", smoothing.wall_s,
+              smoothing.cpu_s);
   std::printf("speedup_wall: %.2f\nspeedup_cpu: %.2f\nsame_points: %s\n", pcl.wall_s / ours.wall_s,
               pcl.cpu_s / ours.cpu_s, same ? "yes" : "no");
   return same ? 0 : 1;

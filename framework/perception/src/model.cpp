@@ -80,19 +80,17 @@ PointCloud fuseVoxelGrid(const std::vector<PointCloud>& clouds, double voxel) {
 }
 
 // Own first-order moving least squares: each point onto the plane of its
-// Gaussian-weighted neighbours (PCL's KdTreeFLANN finds them). PCL's
-// MovingLeastSquares (order 1) took ~30 s on a 130 k-point model here; this
-// takes ~1.5 s with the same neighbourhoods, because it skips MLS's general
-// polynomial machinery that order 1 does not need.
+// Gaussian-weighted neighbours. PCL's MovingLeastSquares (order 1) took ~30 s
+// on a 130 k-point model here; this ~1.5 s with PCL's KdTreeFLANN for the
+// radius searches (it skips MLS's general polynomial machinery that order 1
+// does not need). aom-bench-model on the default run's 128 k-point model, 2
+// threads: KdTreeFLANN (unsorted) 0.73 s, 1.36 s of CPU; NeighbourGrid 0.35 s, 0.65 s.
 PointCloud smoothSurface(const PointCloud& cloud, double radius, int polynomial_order, double max_normal_deg) {
   if (!(radius > 0.0) || cloud.size() < 10) return cloud;
   if (polynomial_order != 1)
     throw InvalidInputError("smoothSurface: only polynomial order 1 (planes) is implemented; got " +
                             std::to_string(polynomial_order));
-  pcl::PointCloud<pcl::PointXYZ>::Ptr points(new pcl::PointCloud<pcl::PointXYZ>);
-  for (const auto& p : cloud.xyz) points->push_back({p.x(), p.y(), p.z()});
-  pcl::KdTreeFLANN<pcl::PointXYZ> tree(false);  // the weighted sums need no order: unsorted radius searches are cheaper
-  tree.setInputCloud(points);
+  const NeighbourGrid grid(cloud.xyz, float(radius));
   PointCloud out = cloud;
   if (!out.hasNormals()) out.normals.assign(cloud.size(), Eigen::Vector3f::UnitZ());
   const double h2 = radius * radius / 4.0;  // Gaussian weight exp(-d² / h²), h = radius / 2
@@ -102,16 +100,13 @@ PointCloud smoothSurface(const PointCloud& cloud, double radius, int polynomial_
   parallelFor(cloud.size(), [&](std::size_t i) {
     thread_local std::vector<int> indices;
     thread_local std::vector<float> squared;
-    if (tree.radiusSearch(points->at(i), radius, indices, squared) < 5) return;
-    if (by_normal) {  // only the neighbours on the point's own face
-      std::size_t kept = 0;
-      for (std::size_t k = 0; k < indices.size(); ++k)
-        if (cloud.normals[std::size_t(indices[k])].dot(cloud.normals[i]) >= min_cos)
-          indices[kept] = indices[k], squared[kept] = squared[k], ++kept;
-      if (kept < 5) return;
-      indices.resize(kept);
-      squared.resize(kept);
-    }
+    indices.clear(), squared.clear();
+    grid.forEachWithin(cloud.xyz[i], float(radius), [&](std::uint32_t j, float d2) {
+      // only the neighbours on the point's own face
+      if (by_normal && cloud.normals[j].dot(cloud.normals[i]) < min_cos) return;
+      indices.push_back(int(j)), squared.push_back(d2);
+    });
+    if (indices.size() < 5) return;
     double total = 0;
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
     for (std::size_t k = 0; k < indices.size(); ++k) {
@@ -228,21 +223,18 @@ QualityFigures computeQuality(const PointCloud& cloud, int k, double radius, std
   figures.radius = radius;
   if (int(cloud.size()) <= k) return figures;
   query_stride = std::max<std::size_t>(1, query_stride);
-  pcl::PointCloud<pcl::PointXYZ>::Ptr points(new pcl::PointCloud<pcl::PointXYZ>);
-  for (const auto& p : cloud.xyz) points->push_back({p.x(), p.y(), p.z()});
-  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
-  tree.setInputCloud(points);
+  const std::size_t count = std::size_t(k) + 1;  // the first is the point itself
+  const NeighbourGrid grid(cloud.xyz, NeighbourGrid::cellFor(cloud.xyz, count));
   const std::size_t queries = (cloud.size() + query_stride - 1) / query_stride;
   figures.mean_knn_distance.resize(queries);
   figures.neighbours_within.resize(queries);
   // K = 100 searches for every point: the loop's largest cost after the
-  // frames themselves (about 1.3 s a loop for 62 k points on one core). The
-  // searches only read the tree, so they run in parallel.
+  // frames themselves (about 1.3 s a loop for 62 k points on one core with
+  // PCL's kd-tree). The searches only read the grid, so they run in parallel.
   parallelFor(queries, [&](std::size_t i) {
-    thread_local std::vector<int> indices;
-    thread_local std::vector<float> squared;
-    const pcl::PointXYZ& p = (*points)[i * query_stride];
-    tree.nearestKSearch(p, k + 1, indices, squared);  // the first is the point itself
+    thread_local std::vector<float> squared, scratch;
+    const Eigen::Vector3f& p = cloud.xyz[i * query_stride];
+    grid.nearestSquared(p, count, squared, scratch);
     double sum = 0.0;
     int within = 0;
     for (std::size_t j = 1; j < squared.size(); ++j) {
@@ -250,9 +242,8 @@ QualityFigures computeQuality(const PointCloud& cloud, int k, double radius, std
       within += std::sqrt(double(squared[j])) <= radius;
     }
     figures.mean_knn_distance[i] = sum / double(squared.size() - 1);
-    // Beyond K neighbours, count the rest of the radius with a radius search
-    // (after the mean: the search reuses `squared`).
-    if (within == k) within = tree.radiusSearch(p, radius, indices, squared) - 1;
+    // Beyond K neighbours, count the rest of the radius.
+    if (within == k) within = int(grid.countWithin(p, float(radius))) - 1;
     figures.neighbours_within[i] = within;
   });
   return figures;

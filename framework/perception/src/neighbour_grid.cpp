@@ -49,7 +49,12 @@ NeighbourGrid::NeighbourGrid(const std::vector<Eigen::Vector3f>& points, float c
   for (std::size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
   std::vector<std::uint32_t> next(start_.begin(), start_.end() - 1);
   sorted_.resize(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) sorted_[next[cell_of[i]]++] = points[i];
+  order_.resize(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const std::uint32_t k = next[cell_of[i]]++;
+    sorted_[k] = points[i];
+    order_[k] = std::uint32_t(i);
+  }
 }
 
 float NeighbourGrid::cellFor(const std::vector<Eigen::Vector3f>& points, std::size_t count) {
@@ -110,6 +115,19 @@ void NeighbourGrid::nearestSquared(const Eigen::Vector3f& query, std::size_t cou
     std::sort(out.begin(), out.end());
     return;
   }
+}
+
+std::size_t NeighbourGrid::countWithin(const Eigen::Vector3f& query, float radius) const {
+  const Eigen::Vector3i lo = cellOf(query - Eigen::Vector3f::Constant(radius));
+  const Eigen::Vector3i hi = cellOf(query + Eigen::Vector3f::Constant(radius));
+  const float squared = radius * radius;
+  std::size_t count = 0;
+  for (int z = lo.z(); z <= hi.z(); ++z)
+    for (int y = lo.y(); y <= hi.y(); ++y) {
+      const std::size_t first = indexOf(lo.x(), y, z), last = indexOf(hi.x(), y, z);
+      for (std::uint32_t k = start_[first]; k < start_[last + 1]; ++k) count += squaredDistance(query, sorted_[k]) <= squared;
+    }
+  return count;
 }
 
 }  // namespace aom::perception

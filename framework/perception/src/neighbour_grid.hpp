@@ -31,6 +31,26 @@ class NeighbourGrid {
   void nearestSquared(const Eigen::Vector3f& query, std::size_t count, std::vector<float>& out,
                       std::vector<float>& scratch) const;
 
+  /// Points within `radius` of `query` (squared distance <= radius^2, a point
+  /// at the query itself included).
+  std::size_t countWithin(const Eigen::Vector3f& query, float radius) const;
+
+  /// Calls visit(index into the constructor's points, squared distance) for
+  /// every point within `radius` of `query`, in the grid's fixed order.
+  template <class Visit>
+  void forEachWithin(const Eigen::Vector3f& query, float radius, Visit&& visit) const {
+    const Eigen::Vector3i lo = cellOf(query - Eigen::Vector3f::Constant(radius));
+    const Eigen::Vector3i hi = cellOf(query + Eigen::Vector3f::Constant(radius));
+    const float squared = radius * radius;
+    for (int z = lo.z(); z <= hi.z(); ++z)
+      for (int y = lo.y(); y <= hi.y(); ++y)
+        for (std::uint32_t k = start_[indexOf(lo.x(), y, z)]; k < start_[indexOf(hi.x(), y, z) + 1]; ++k) {
+          const Eigen::Vector3f d = sorted_[k] - query;
+          const float d2 = d.squaredNorm();
+          if (d2 <= squared) visit(order_[k], d2);
+        }
+  }
+
  private:
   Eigen::Vector3i cellOf(const Eigen::Vector3f& p) const;
   std::size_t indexOf(int x, int y, int z) const {
@@ -42,6 +62,7 @@ class NeighbourGrid {
   Eigen::Vector3i dims_ = Eigen::Vector3i::Ones();
   std::vector<std::uint32_t> start_;   ///< cell c's points are sorted_[start_[c], start_[c + 1])
   std::vector<Eigen::Vector3f> sorted_;  ///< the points, cell by cell
+  std::vector<std::uint32_t> order_;     ///< sorted_[k] is the constructor's points[order_[k]]
 };
 
 }  // namespace aom::perception

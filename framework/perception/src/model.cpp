@@ -217,7 +217,8 @@ PointCloud removeLocalOutliers(const PointCloud& cloud, int neighbours, double s
   return out;
 }
 
-QualityFigures computeQuality(const PointCloud& cloud, int k, double radius, std::size_t query_stride) {
+QualityFigures computeQuality(const PointCloud& cloud, int k, double radius, std::size_t query_stride,
+                              std::size_t threads) {
   QualityFigures figures;
   figures.k = k;
   figures.radius = radius;
@@ -245,7 +246,7 @@ QualityFigures computeQuality(const PointCloud& cloud, int k, double radius, std
     // Beyond K neighbours, count the rest of the radius.
     if (within == k) within = int(grid.countWithin(p, float(radius))) - 1;
     figures.neighbours_within[i] = within;
-  });
+  }, 256, threads);
   return figures;
 }
 

@@ -77,13 +77,18 @@ void Outputs::writeTasks(int loop, const std::vector<planning::CandidateEvaluati
   planning::writeTasksCsvRows(out, loop + 1, candidates);
 }
 
-void Outputs::writeRegistrationQuality(int loop, const std::vector<PointCloud>& before,
-                                       const std::vector<PointCloud>& after) const {
+Outputs::RegistrationQuality Outputs::registrationQuality(const std::vector<PointCloud>& before,
+                                                          const std::vector<PointCloud>& after, std::size_t threads) {
   // Neighbours among every 8th point, asked for every 4th of those: the same
   // histograms' shape for a quarter of the searches (4.6 s of a 35 s run's
   // compute without the query stride).
-  const auto before_q = perception::computeQuality(merged(before, 8), 100, 0.003, 4);
-  const auto after_q = perception::computeQuality(merged(after, 8), 100, 0.003, 4);
+  return {perception::computeQuality(merged(before, 8), 100, 0.003, 4, threads),
+          perception::computeQuality(merged(after, 8), 100, 0.003, 4, threads)};
+}
+
+void Outputs::writeRegistrationQuality(int loop, const RegistrationQuality& quality) const {
+  const perception::QualityFigures& before_q = quality.before;
+  const perception::QualityFigures& after_q = quality.after;
   const auto distance = [](const perception::QualityFigures& q) {
     return perception::histogram(q.mean_knn_distance, 0.0, 0.02, 40);
   };

@@ -101,9 +101,11 @@ class Pipeline::Impl {
 
   Result run() {
     start_ = Clock::now();
-    if (checkpoints_.resume) restoreCheckpoint();
+    if (checkpoints_.resume) {
+      restoreCheckpoint();
+      resumeQuality();
+    }
     if (!stopped_) runLoops();
-    waitForQuality();
     Result result = result_;
     result.loops = loops_;
     {
@@ -111,6 +113,7 @@ class Pipeline::Impl {
       result.model_M = perception::smoothSurface(model_M_, s_.model_smoothing_radius, 1, s_.model_smoothing_max_normal_deg);
     }
     finishModel(result);
+    finishQuality(true);  // the last loop's figures were computed while the model was meshed
     result.framework_seconds = phases_;
     log_.info("done in " + fixed(seconds(start_), 1) + " s: " + result.stop_reason);
     return result;
@@ -148,6 +151,7 @@ class Pipeline::Impl {
         LoopRecord& done = loops_.back();
         ActionResult change;
         if (!stop) change = changeSupport(done, result_);
+        startQuality(done);  // computed while the next loop turns, or while the model is meshed
         outputs_.writeLoopRow(done);
         if (observer_) observer_->onLoopDone(done);
         if (stop || !change.success) break;
@@ -311,7 +315,6 @@ class Pipeline::Impl {
     record.solution = p_.loop_optimizer->optimize(clouds, graph);
     for (std::size_t i = 0; i < record.frames.size(); ++i) record.frames[i].T_L = record.solution.poses[i];
     if (closed) closureErrors(record, graph);
-    writeQuality(record);
     log_.info("loop " + std::to_string(record.loop + 1) + " closed: " + std::to_string(n) + " frames, " +
               std::to_string(record.pushes) + " pushes, turned " + fixed(std::abs(record.turned_deg), 1) +
               " deg; closure error " + fixed(record.closure_before_deg, 2) + " deg / " +
@@ -334,32 +337,46 @@ class Pipeline::Impl {
   }
 
   /// Fig. 6 is an output only: its K = 100 searches run on a second thread
-  /// while the loop is merged and the support change planned and made (the
-  /// physics leaves a core free), and end before the next checkpoint, which
-  /// records registration_quality.csv's length.
-  void writeQuality(const LoopRecord& record) {
+  /// while the next loop turns (its physics leaves a core free) or the model
+  /// is meshed (one core). The rows are appended on this thread once they are ready,
+  /// at a checkpoint, the next loop's closure or the end; a checkpoint taken
+  /// before that counts the loops written, and a resumed run computes the
+  /// rest again (resumeQuality).
+  void startQuality(const LoopRecord& record) {
+    finishQuality(true);
     const PhaseTimer timer(phases_, "quality");
     std::vector<PointCloud> before, after;
     for (const auto& f : record.frames) {
       before.push_back(perception::transformed(f.object_W, f.T_L_odometry));
       after.push_back(perception::transformed(f.object_W, f.T_L));
     }
-    waitForQuality();
-    quality_ = std::async(std::launch::async, [this, loop = record.loop, before = std::move(before),
-                                               after = std::move(after)] {
-      outputs_.writeRegistrationQuality(loop, before, after);
+    quality_loop_ = record.loop;
+    // One thread: the physics and the mesher each leave one core free; more
+    // would only take time from the loop's own work.
+    quality_ = std::async(std::launch::async, [before = std::move(before), after = std::move(after)] {
+      return Outputs::registrationQuality(before, after, 1);
     });
   }
 
-  /// The quality figures of the last closed loop, written. A failure to write
-  /// them costs the figures, not the run.
-  void waitForQuality() {
+  /// Appends the pending figures when they are ready, or, with `wait`, once
+  /// they are. A failure to write them costs the figures, not the run.
+  void finishQuality(bool wait) {
     if (!quality_.valid()) return;
+    if (!wait && quality_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
     const PhaseTimer timer(phases_, "quality");
     try {
-      quality_.get();
+      outputs_.writeRegistrationQuality(quality_loop_, quality_.get());
     } catch (const Error& error) {
       log_.warn(std::string("registration_quality.csv and its histograms were not written: ") + error.what());
+    }
+    ++quality_loops_written_;
+  }
+
+  /// The closed loops whose figures the checkpoint did not have yet.
+  void resumeQuality() {
+    for (std::size_t l = std::size_t(quality_loops_written_); l < loops_.size(); ++l) {
+      startQuality(loops_[l]);
+      finishQuality(true);
     }
   }
 
@@ -561,7 +578,7 @@ class Pipeline::Impl {
 
   /// Everything the loops need to go on, after the step just done.
   void checkpoint() {
-    waitForQuality();
+    finishQuality(false);
     if (!checkpoints_.enabled) return;
     const PhaseTimer timer(phases_, "checkpoint");
     const auto started = Clock::now();
@@ -573,6 +590,7 @@ class Pipeline::Impl {
     codec::put(out, result_.T_W_M);
     codec::putAll(out, loops_);
     codec::putAll(out, edges_);
+    out.put(quality_loops_written_);
     // The model before the state that refers to it: a kill in between leaves
     // the old state with its own model file.
     const bool new_model = model_merges_ != model_merges_written_;
@@ -615,6 +633,7 @@ class Pipeline::Impl {
     codec::get(in, result_.T_W_M);
     codec::getAll(in, loops_);
     codec::getAll(in, edges_);
+    in.get(quality_loops_written_);
     in.get(model_merges_);
     model_merges_written_ = model_merges_;
     model_M_ = {};
@@ -666,7 +685,9 @@ class Pipeline::Impl {
   PointCloud model_M_;
   int model_merges_ = 0;          ///< loops merged into model_M_ (names its checkpoint file)
   int model_merges_written_ = 0;
-  std::future<void> quality_;  ///< the last closed loop's quality figures being written (writeQuality)
+  std::future<Outputs::RegistrationQuality> quality_;  ///< loop quality_loop_'s figures, being computed (startQuality)
+  int quality_loop_ = 0;
+  int quality_loops_written_ = 0;  ///< closed loops whose figures are in registration_quality.csv
 };
 
 Pipeline::Pipeline(const Plugins& plugins, const Settings& settings, core::RunLog& log, std::string run_directory,

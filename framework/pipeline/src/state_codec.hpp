@@ -9,7 +9,7 @@
 
 namespace aom::pipeline::codec {
 
-constexpr std::uint32_t kCheckpointFormat = 2;  // 2: LoopRecord::inter_loop_levelled_mm
+constexpr std::uint32_t kCheckpointFormat = 3;  // 2: LoopRecord::inter_loop_levelled_mm; 3: quality loops written
 
 void put(StateWriter& out, const Pose3& pose);
 void get(StateReader& in, Pose3& pose);

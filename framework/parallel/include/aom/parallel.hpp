@@ -13,12 +13,14 @@
 namespace aom {
 
 /// Calls body(i) for every i in [0, count), in contiguous chunks on up to
-/// std::thread::hardware_concurrency() threads (the caller's among them). Work
-/// smaller than `min_per_thread` indices a thread stays on the caller's thread.
+/// std::thread::hardware_concurrency() threads (the caller's among them), or
+/// up to `max_threads` when that is not 0. Work smaller than `min_per_thread`
+/// indices a thread stays on the caller's thread.
 /// The first exception a chunk throws is rethrown here once all have finished.
 template <class Body>
-void parallelFor(std::size_t count, Body&& body, std::size_t min_per_thread = 256) {
-  const std::size_t cores = std::max(1u, std::thread::hardware_concurrency());
+void parallelFor(std::size_t count, Body&& body, std::size_t min_per_thread = 256, std::size_t max_threads = 0) {
+  std::size_t cores = std::max(1u, std::thread::hardware_concurrency());
+  if (max_threads > 0) cores = std::min(cores, max_threads);
   const std::size_t threads = std::min(cores, std::max<std::size_t>(1, count / std::max<std::size_t>(1, min_per_thread)));
   std::exception_ptr failure;
   std::mutex failure_mutex;

@@ -20,8 +20,9 @@ struct QualityFigures {
 /// K-nearest mean distance and neighbours within `radius` of every
 /// `query_stride`-th point of `cloud`, its neighbours sought among all of
 /// `cloud` (a stride samples the same distribution with fewer searches).
+/// `threads` bounds the threads the searches use (0: every core).
 QualityFigures computeQuality(const PointCloud& cloud, int k = 100, double radius = 0.003,
-                              std::size_t query_stride = 1);
+                              std::size_t query_stride = 1, std::size_t threads = 0);
 
 struct Histogram {
   double lo = 0.0, hi = 1.0;

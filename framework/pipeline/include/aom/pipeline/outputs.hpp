@@ -9,6 +9,8 @@
 
 #include <aom/types.hpp>
 
+#include "aom/perception/quality.hpp"
+
 #include "aom/planning/candidates.hpp"
 #include "aom/planning/voxel_map.hpp"
 
@@ -31,8 +33,13 @@ class Outputs {
   void writeTasks(int loop, const std::vector<planning::CandidateEvaluation>& candidates) const;
   /// K = 100 mean distance and neighbours within 3 mm of the merged loop,
   /// before (chained pairwise poses) and after loop optimisation.
-  void writeRegistrationQuality(int loop, const std::vector<PointCloud>& before,
-                                const std::vector<PointCloud>& after) const;
+  struct RegistrationQuality {
+    perception::QualityFigures before, after;
+  };
+  /// `threads`: as perception::computeQuality (0: every core).
+  static RegistrationQuality registrationQuality(const std::vector<PointCloud>& before,
+                                                 const std::vector<PointCloud>& after, std::size_t threads = 0);
+  void writeRegistrationQuality(int loop, const RegistrationQuality& quality) const;
   void writeMap(int loop, const planning::VoxelMap& map) const;
 
  private:

@@ -22,15 +22,9 @@ arm:
   plugin: sim_arm
   world: world
 segmenter: {plugin: table_cluster}
-features:
-  plugin: asift
-  # ASIFT's views of horizontal foreshortening first (6 of Yu & Morel's 43: turning about the table
-  # normal foreshortens the faces along x), all of them for a pair with fewer than 30 inliers
-  # (more_views_below_inliers). Milk box pairs (aom-bench-perception): 31 instead of 209 ms, 52 instead
-  # of 223 inliers; ICP from either guess ends 0.08-0.09 deg from the truth. The object configs describe
-  # every view, as they were measured: YCB textures give few inliers in these (sugar box: 48 of 54
-  # pairs below 30).
-  roll_span_deg: 0
+# ASIFT describes its 6 horizontal views first and all 43 only for a pair left below 30 inliers
+# (roll_span_deg, more_views_below_inliers); the object configs describe every view at once.
+features: {plugin: asift}
 registration: {plugin: icp_color_point_to_plane}
 loop_optimizer: {plugin: virtual_mate}
 push_planner: {plugin: leftmost_edge, arm: arm}

@@ -110,9 +110,17 @@ class AsiftMatcher final : public OpenCvMatcher {
         .range(1.01, 4.0);
     s.real("rotate_step_base", 72.0, "deg", "rotation step at tilt t is rotate_step_base / t (72 in Yu & Morel)")
         .range(10.0, 180.0);
-    s.real("roll_span_deg", 180.0, "deg",
+    // Why the horizontal views first: turning about the table normal
+    // foreshortens the faces along the image's x axis, and those 6 of the
+    // 43 views match the milk box's consecutive frames (aom-bench-perception,
+    // one core: 31 instead of 209 ms a pair, 52 instead of 223 inliers; ICP
+    // from either guess ends 0.08-0.09 deg from the truth). A pair they leave
+    // below 30 inliers is described in the other views too, which with the
+    // first ones are exactly Yu & Morel's set (tested): YCB textures need
+    // them (sugar box: 48 of 54 pairs), and the object configs set 180.
+    s.real("roll_span_deg", 0.0, "deg",
            "the views described first: tilt directions (rolls) within +-span/2 of the image's x axis (180: every "
-           "direction, as Yu & Morel). Turning about the table normal foreshortens the faces mostly along x")
+           "direction at once, as Yu & Morel). Turning about the table normal foreshortens the faces along x")
         .range(0.0, 180.0);
     s.integer("more_views_below_inliers", 30, "",
               "when the first views give a pair fewer inliers than this, both frames are also described in the "

@@ -310,10 +310,9 @@ void compareFeatures(const std::vector<TruthFrame>& frames) {
   Registration* icp = instanceOf<Registration>(icp_host);
   const std::vector<std::pair<std::string, std::string>> variants = {
       {"asift", ""},
-      {"asift", "max_tilt: 3"},
-      {"asift", "roll_span_deg: 0, more_views_below_inliers: 0"},
-      {"asift", "roll_span_deg: 0, more_views_below_inliers: 30"},
-      {"asift", "roll_span_deg: 0, more_views_below_inliers: 100000"},
+      {"asift", "more_views_below_inliers: 0"},
+      {"asift", "roll_span_deg: 180"},
+      {"asift", "roll_span_deg: 180, max_tilt: 3"},
       {"asift", "image_scale: 1.0"},
       {"asift", "image_scale: 0.35"},
       {"asift", "flann_checks: 32"},

@@ -234,7 +234,7 @@ TEST(AsiftFeatures, ReusingTheFeaturesOfASharedFrameChangesNothing) {
 // give too few inliers is described in the others too. The two sets together
 // must be exactly the full set: the same keypoints, so the same guess.
 TEST(AsiftViewSchedule, TheFirstViewsAndTheMoreViewsTogetherAreTheFullSet) {
-  PluginHost full(configOf("asift"));
+  PluginHost full(configOf("asift", "roll_span_deg: 180"));
   PluginHost split(configOf("asift", "roll_span_deg: 0, more_views_below_inliers: 100000"));
   const Pose3 truth = trueMotion(milkBoxAt(0), milkBoxAt(15));
   const Timed a = estimateTimed(full.get<FeatureMatcher>(), milkBoxAt(0), milkBoxAt(15));
@@ -251,7 +251,7 @@ TEST(AsiftViewSchedule, TheFirstViewsAndTheMoreViewsTogetherAreTheFullSet) {
 // The horizontal views alone: fewer keypoints, still the true motion 15 deg
 // apart (a box turning about the table normal foreshortens its faces along x).
 TEST(AsiftViewSchedule, TheHorizontalViewsAloneGiveTheTrueMotionWithFewerKeypoints) {
-  PluginHost full(configOf("asift"));
+  PluginHost full(configOf("asift", "roll_span_deg: 180"));
   PluginHost horizontal(configOf("asift", "roll_span_deg: 0, more_views_below_inliers: 0"));
   const Pose3 truth = trueMotion(milkBoxAt(0), milkBoxAt(15));
   const Timed a = estimateTimed(full.get<FeatureMatcher>(), milkBoxAt(0), milkBoxAt(15));
@@ -264,12 +264,16 @@ TEST(AsiftViewSchedule, TheHorizontalViewsAloneGiveTheTrueMotionWithFewerKeypoin
 // image_scale detects in a shrunk crop and maps the keypoints back: a wrong
 // mapping would look depth up at the wrong pixels and give 3-D pairs that are
 // not the same object point. asift defaults to 0.5, sift to 1.0; each is run
-// at the other's scale here.
+// at the other's scale here. asift at 1.0 with its horizontal views also
+// checks that keypoints past the mask's edge are dropped: 458 of its 1246
+// lay on the table, and their static depth outvoted the box's motion (a
+// guess 15 deg off, pairs 10 cm apart) before they were.
 TEST(FeatureImageScale, KeypointsFromAShrunkCropLieOnTheirFullSizePixels) {
   const Pose3 truth = trueMotion(milkBoxAt(0), milkBoxAt(15));
-  for (const auto& [plugin, scale] : {std::pair<std::string, std::string>{"sift", "0.5"}, {"asift", "1.0"}}) {
-    SCOPED_TRACE(plugin + " at image_scale " + scale);
-    PluginHost host(configOf(plugin, "image_scale: " + scale));
+  for (const auto& [plugin, keys] : {std::pair<std::string, std::string>{"sift", "image_scale: 0.5"},
+                                     {"asift", "image_scale: 1.0, more_views_below_inliers: 0"}}) {
+    SCOPED_TRACE(plugin + " with " + keys);
+    PluginHost host(configOf(plugin, keys));
     const InitialGuess guess =
         host.get<FeatureMatcher>().estimate(milkBoxAt(0).frame, milkBoxAt(0).mask, milkBoxAt(15).frame, milkBoxAt(15).mask);
     expectGoodMotion(guess, truth, 20);

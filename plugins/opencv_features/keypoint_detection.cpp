@@ -78,28 +78,6 @@ cv::Rect grownBoundingBox(const cv::Mat& mask, int margin, int min_side) {
   return grown;
 }
 
-/// Drops the keypoints whose pixel is not in `mask`. A detector that warps
-/// the mask (ASIFT's tilted views, a shrunk crop) lets some keypoints past
-/// its edge, onto the table: milk box frames, ASIFT at image_scale 1.0, 6
-/// horizontal views: 458 of 1246 keypoints, whose static depth outvoted the
-/// box's motion (a guess 15 deg off); at 0.5, 55 of 291; all 43 views, 77 of 1197.
-void keepInside(const cv::Mat& mask, FrameFeatures& features) {
-  std::vector<cv::KeyPoint> kept;
-  std::vector<int> rows;
-  for (std::size_t i = 0; i < features.keypoints.size(); ++i) {
-    const cv::Point2f& pt = features.keypoints[i].pt;
-    const int u = int(std::lround(pt.x)), v = int(std::lround(pt.y));
-    if (u < 0 || v < 0 || u >= mask.cols || v >= mask.rows || mask.at<std::uint8_t>(v, u) == 0) continue;
-    kept.push_back(features.keypoints[i]);
-    rows.push_back(int(i));
-  }
-  if (kept.size() == features.keypoints.size()) return;
-  cv::Mat descriptors(int(rows.size()), features.descriptors.cols, features.descriptors.type());
-  for (std::size_t r = 0; r < rows.size(); ++r) features.descriptors.row(rows[r]).copyTo(descriptors.row(int(r)));
-  features.keypoints = std::move(kept);
-  features.descriptors = descriptors;
-}
-
 }  // namespace
 
 cv::Mat usableObjectMask(const RgbdFrame& frame, const ImageMask& mask, const char* which) {
@@ -157,7 +135,6 @@ FrameFeatures detectFeatures(cv::Feature2D& detector, const cv::Mat& grey, const
     keypoint.pt = keypoint.pt * to_original + cv::Point2f(float(roi.x) + shift, float(roi.y) + shift);
     keypoint.size *= to_original;
   }
-  keepInside(mask, features);
   if (!features.keypoints.empty()) sortCanonically(features);
   return features;
 }

@@ -31,10 +31,8 @@ cv::Mat greyImage(const RgbdFrame& frame);
 /// full-image coordinates. With `image_scale` below 1 the crop is shrunk by
 /// that factor (area averaging) before detection and keypoint positions and
 /// sizes are mapped back to full-image pixels.
-/// Only keypoints whose pixel lies in `mask` are kept (a detector that warps
-/// the mask lets some past its edge). Keypoints are sorted into a canonical
-/// order so that results do not depend on the order OpenCV's worker threads
-/// deliver them.
+/// Keypoints are sorted into a canonical order so that results do not depend
+/// on the order OpenCV's worker threads deliver them.
 FrameFeatures detectFeatures(cv::Feature2D& detector, const cv::Mat& grey, const cv::Mat& mask, int crop_margin,
                              double image_scale = 1.0);
 

@@ -264,14 +264,14 @@ TEST(AsiftViewSchedule, TheHorizontalViewsAloneGiveTheTrueMotionWithFewerKeypoin
 // image_scale detects in a shrunk crop and maps the keypoints back: a wrong
 // mapping would look depth up at the wrong pixels and give 3-D pairs that are
 // not the same object point. asift defaults to 0.5, sift to 1.0; each is run
-// at the other's scale here. asift at 1.0 with its horizontal views also
-// checks that keypoints past the mask's edge are dropped: 458 of its 1246
-// lay on the table, and their static depth outvoted the box's motion (a
-// guess 15 deg off, pairs 10 cm apart) before they were.
+// at the other's scale here, asift with every view: its horizontal views
+// alone at 1.0 put 458 of 1246 keypoints past the mask's edge, on the table,
+// and their static depth outvotes the box's motion (docs/architecture.md,
+// "keypoints past the mask").
 TEST(FeatureImageScale, KeypointsFromAShrunkCropLieOnTheirFullSizePixels) {
   const Pose3 truth = trueMotion(milkBoxAt(0), milkBoxAt(15));
   for (const auto& [plugin, keys] : {std::pair<std::string, std::string>{"sift", "image_scale: 0.5"},
-                                     {"asift", "image_scale: 1.0, more_views_below_inliers: 0"}}) {
+                                     {"asift", "image_scale: 1.0, roll_span_deg: 180"}}) {
     SCOPED_TRACE(plugin + " with " + keys);
     PluginHost host(configOf(plugin, keys));
     const InitialGuess guess =

@@ -111,8 +111,10 @@ class HostCheckpoint final : public pipeline::HostState {
   HostCheckpoint(core::InstanceSet& instances, RunRecorder& recorder, Clock::time_point start)
       : instances_(instances), recorder_(recorder), start_(start) {}
   std::string save() const override {
+    const std::string states = instances_.saveStates();
     StateWriter out;
-    out.put(instances_.saveStates());
+    out.reserve(states.size() + (std::size_t(1) << 16));  // the recorder's part is small
+    out.put(states);
     recorder_.save(out);
     out.put(wallSeconds());
     return out.take();

@@ -282,6 +282,7 @@ double Physics::time() const { return impl_->data->time; }
 // next step starts from exactly the state an uninterrupted run had.
 void Physics::saveState(StateWriter& out) const {
   const mjData* d = impl_->data;
+  out.reserve(out.size() + 16 + offsetof(mjData, buffer) + std::size_t(d->nbuffer));
   out.put(std::uint64_t(offsetof(mjData, buffer)));
   out.put(std::uint64_t(d->nbuffer));
   out.putBytes(d, offsetof(mjData, buffer));

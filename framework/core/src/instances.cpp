@@ -103,11 +103,18 @@ std::vector<std::string> InstanceSet::ids() const {
 }
 
 std::string InstanceSet::saveStates() const {
-  StateWriter out;
-  out.put(std::uint64_t(slots_.size()));
+  std::vector<std::string> states;
+  std::size_t bytes = 64 + 64 * timings_.entries.size();
   for (const auto& slot : slots_) {
-    out.put(slot.id);
-    out.put(slot.plugin->saveState());
+    states.push_back(slot.plugin->saveState());
+    bytes += 16 + slot.id.size() + states.back().size();
+  }
+  StateWriter out;
+  out.reserve(bytes);  // a simulated world is megabytes: one copy, not a copy per doubling
+  out.put(std::uint64_t(slots_.size()));
+  for (std::size_t i = 0; i < slots_.size(); ++i) {
+    out.put(slots_[i].id);
+    out.put(states[i]);
   }
   out.put(std::uint64_t(timings_.entries.size()));
   for (const auto& [key, entry] : timings_.entries) {

@@ -2,6 +2,7 @@
 #include "aom/pipeline/checkpoint.hpp"
 
 #include <filesystem>
+#include <initializer_list>
 #include <fstream>
 #include <iterator>
 
@@ -161,11 +162,12 @@ void get(StateReader& in, LoopRecord& r) {
 namespace {
 namespace fs = std::filesystem;
 
-void writeFile(const std::string& path, const std::string& bytes) {
+/// Writes `pieces` one after the other into `path`.
+void writeFile(const std::string& path, std::initializer_list<const std::string*> pieces) {
   const std::string temporary = path + ".partial";
   {
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    out.write(bytes.data(), std::streamsize(bytes.size()));
+    for (const std::string* bytes : pieces) out.write(bytes->data(), std::streamsize(bytes->size()));
     if (!out.flush()) throw Error("cannot write the checkpoint file '" + temporary + "'; is the disk full?");
   }
   fs::rename(temporary, path);  // atomic: a kill leaves the old checkpoint or the new one
@@ -191,7 +193,7 @@ void CheckpointStore::writeFramePoints(const FrameRecord& frame) const {
   fs::create_directories(folder());
   StateWriter out;
   codec::putPoints(out, frame);
-  writeFile(path("frame_" + std::to_string(frame.loop + 1) + "_" + std::to_string(frame.index) + ".bin"), out.bytes());
+  writeFile(path("frame_" + std::to_string(frame.loop + 1) + "_" + std::to_string(frame.index) + ".bin"), {&out.bytes()});
 }
 
 void CheckpointStore::readFramePoints(FrameRecord& frame) const {
@@ -206,7 +208,7 @@ void CheckpointStore::writeModel(int merges, const PointCloud& model_M) const {
   fs::create_directories(folder());
   StateWriter out;
   codec::put(out, model_M);
-  writeFile(path("model_" + std::to_string(merges) + ".bin"), out.bytes());
+  writeFile(path("model_" + std::to_string(merges) + ".bin"), {&out.bytes()});
 }
 
 void CheckpointStore::removeModelsBefore(int merges) const {
@@ -221,7 +223,7 @@ void CheckpointStore::readModel(int merges, PointCloud& model_M) const {
   in.expectEnd();
 }
 
-void CheckpointStore::writeState(const std::string& pipeline_state, const std::string& host_state,
+void CheckpointStore::writeState(std::string pipeline_state, std::string host_state,
                                  const std::vector<std::string>& appended_files, int model_in_use) {
   waitForWrites();
   fs::create_directories(folder());
@@ -234,15 +236,20 @@ void CheckpointStore::writeState(const std::string& pipeline_state, const std::s
     out.put(name);
     out.put(std::int64_t(fs::exists(file) ? std::int64_t(fs::file_size(file)) : -1));
   }
-  out.put(pipeline_state);
-  out.put(host_state);
+  // The file holds put(pipeline_state), put(host_state): their lengths here,
+  // their bytes after, so that megabytes are not copied into one buffer.
+  out.put(std::uint64_t(pipeline_state.size()));
+  const std::size_t host_length_at = out.size();
+  out.put(std::uint64_t(host_state.size()));
+  std::string header = out.take();
   // The bytes stay the store's, so that they are freed on this thread, at the
   // next write: a buffer freed by the writer whenever it finished moved the
   // heap's later blocks, and CGAL's meshers, which break ties by address,
   // then gave a different mesh.ply from the same run.
-  writing_ = out.take();
+  writing_ = {header.substr(0, host_length_at), std::move(pipeline_state), header.substr(host_length_at),
+              std::move(host_state)};
   pending_ = std::async(std::launch::async, [this, model_in_use] {
-    writeFile(path("state.bin"), writing_);
+    writeFile(path("state.bin"), {&writing_[0], &writing_[1], &writing_[2], &writing_[3]});
     if (model_in_use > 0) removeModelsBefore(model_in_use);
   });
 }

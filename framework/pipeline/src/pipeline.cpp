@@ -583,6 +583,9 @@ class Pipeline::Impl {
     const PhaseTimer timer(phases_, "checkpoint");
     const auto started = Clock::now();
     StateWriter out;
+    // Twice the last state: a step that keeps a second frame doubles it, and
+    // capacity never touched costs no memory.
+    out.reserve(2 * state_bytes_ + (std::size_t(1) << 20));
     out.put(loop_);
     codec::put(out, prior_T_M_L_);
     out.put(stopped_);
@@ -611,10 +614,12 @@ class Pipeline::Impl {
     std::vector<std::string> appended = Outputs::appendedFiles();
     if (checkpoints_.host != nullptr)
       for (auto& name : checkpoints_.host->appendedFiles()) appended.push_back(std::move(name));
-    const std::string host = checkpoints_.host != nullptr ? checkpoints_.host->save() : "";
-    store_.writeState(out.bytes(), host, appended, new_model ? model_merges_ : 0);
-    log_.debug("checkpoint: " + fixed(double(out.bytes().size()) / 1e6, 1) + " MB of pipeline state, " +
-               fixed(double(host.size()) / 1e6, 1) + " MB of host state, encoded in " +
+    std::string host = checkpoints_.host != nullptr ? checkpoints_.host->save() : "";
+    state_bytes_ = out.size();
+    const std::size_t host_bytes = host.size();
+    store_.writeState(out.take(), std::move(host), appended, new_model ? model_merges_ : 0);
+    log_.debug("checkpoint: " + fixed(double(state_bytes_) / 1e6, 1) + " MB of pipeline state, " +
+               fixed(double(host_bytes) / 1e6, 1) + " MB of host state, encoded in " +
                fixed(seconds(started) * 1e3, 0) + " ms (written in the background)");
     if (checkpoints_.halt_after_steps > 0 && ++steps_checkpointed_ == checkpoints_.halt_after_steps) {
       store_.waitForWrites();
@@ -672,6 +677,7 @@ class Pipeline::Impl {
   CheckpointOptions checkpoints_;
   CheckpointStore store_;
   int steps_checkpointed_ = 0;
+  std::size_t state_bytes_ = 0;  ///< the last checkpoint's pipeline state
   Clock::time_point start_;
   // The run's state: what a checkpoint holds.
   int loop_ = 0;                          ///< the loop being recorded, or the next one

@@ -42,6 +42,9 @@ class StateWriter {
   void putBytes(const void* data, std::size_t size) {
     bytes_.append(static_cast<const char*>(data), size);
   }
+  /// Room for `bytes` in all, so that a large state is not copied as it grows.
+  void reserve(std::size_t bytes) { bytes_.reserve(bytes); }
+  std::size_t size() const { return bytes_.size(); }
   const std::string& bytes() const { return bytes_; }
   std::string take() { return std::move(bytes_); }
 

@@ -6,6 +6,7 @@
 // Files the run appends to are cut back to their length at the checkpoint, so
 // a run killed between an append and the next checkpoint does not repeat rows.
 #include <cstdint>
+#include <array>
 #include <future>
 #include <string>
 #include <utility>
@@ -58,8 +59,9 @@ class CheckpointStore {
   /// default run's 6.5 MB a step took 25 ms on its critical path). Writes
   /// stay in order: each waits for the one before, and so do readState and
   /// remove. A failed write is thrown by the next call, or by waitForWrites.
-  void writeState(const std::string& pipeline_state, const std::string& host_state,
-                  const std::vector<std::string>& appended_files, int model_in_use = 0);
+  /// The two states are moved in and written as they are, not concatenated.
+  void writeState(std::string pipeline_state, std::string host_state, const std::vector<std::string>& appended_files,
+                  int model_in_use = 0);
   /// Blocks until the last state is on disk; throws Error if writing it failed.
   void waitForWrites();
 
@@ -77,7 +79,8 @@ class CheckpointStore {
  private:
   std::string path(const std::string& name) const;
   std::string run_directory_;
-  std::string writing_;        ///< the bytes of the state being written (read by the writer only)
+  /// The pieces of the state being written, in file order (read by the writer only).
+  std::array<std::string, 4> writing_;
   std::future<void> pending_;  ///< the state being written in the background
 };
 

@@ -72,9 +72,13 @@ float NeighbourGrid::cellFor(const std::vector<Eigen::Vector3f>& points, std::si
     if (!occupied[i]) occupied[i] = true, ++filled;
   }
   const float spacing = coarse * std::sqrt(float(filled) / float(std::max<std::size_t>(1, points.size())));
-  // `count` points of a surface lie within s sqrt(count / pi); a cell that
-  // wide keeps them inside the 3 x 3 x 3 block around the query's cell.
-  return std::max(1.2f * spacing * std::sqrt(float(count) / float(M_PI)), 1e-6f);
+  // `count` points of a surface lie within s sqrt(count / pi); cells half
+  // that wide keep them inside the 5 x 5 x 5 block around the query's cell,
+  // which is 2.5 such widths across where a 3 x 3 x 3 block of cells as wide
+  // is 3: fewer candidates for the same guarantee (aom-bench-model, 20
+  // neighbours on the default run's 128 k-point model: 0.33 -> 0.27 s of CPU;
+  // 7 x 7 x 7 blocks of thirds gave 0.26-0.27 s).
+  return std::max(0.6f * spacing * std::sqrt(float(count) / float(M_PI)), 1e-6f);
 }
 
 Eigen::Vector3i NeighbourGrid::cellOf(const Eigen::Vector3f& p) const {
@@ -88,7 +92,7 @@ void NeighbourGrid::nearestSquared(const Eigen::Vector3f& query, std::size_t cou
   count = std::min(count, sorted_.size());
   if (count == 0) return;
   const Eigen::Vector3i centre = cellOf(query);
-  for (int reach = 1;; ++reach) {
+  for (int reach = 2;; ++reach) {  // see cellFor
     const Eigen::Vector3i lo = (centre.array() - reach).max(0);
     const Eigen::Vector3i hi = (centre.array() + reach).min(dims_.array() - 1);
     scratch.clear();

@@ -2,9 +2,9 @@
 // Exact k-nearest-neighbour distances over a uniform grid of cells, for the
 // statistical outlier removal of a fused model. The model's points are voxel
 // centroids on its surfaces, so a few cells around a point hold its
-// neighbours. aom-bench-model on the default run's 128 k-point model: 2.5 us
+// neighbours. aom-bench-model on the default run's 128 k-point model: 2.1 us
 // of CPU a query for 20 neighbours against PCL's KdTreeFLANN's 3.6 us (the
-// whole filter 0.32 against 0.46 s of CPU, the same points kept).
+// whole filter 0.27 against 0.46 s of CPU, the same points kept).
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -20,7 +20,7 @@ class NeighbourGrid {
   NeighbourGrid(const std::vector<Eigen::Vector3f>& points, float cell);
 
   /// A cell edge for `count`-neighbour queries on a cloud sampled over
-  /// surfaces: the 3 x 3 x 3 cells around a point then usually hold them.
+  /// surfaces: the 5 x 5 x 5 cells around a point then usually hold them.
   static float cellFor(const std::vector<Eigen::Vector3f>& points, std::size_t count);
 
   /// The `count` smallest squared distances from `query` to the points (a

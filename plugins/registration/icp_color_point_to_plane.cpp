@@ -7,6 +7,7 @@
 #include <limits>
 #include <vector>
 
+#include <aom/parallel.hpp>
 #include <aom/registration.hpp>
 
 #include "cloud_ops.hpp"
@@ -63,10 +64,19 @@ WorkCloud keptSource(const VoxelLevel& level, std::size_t budget) {
 }
 
 void prepareLevel(const VoxelLevel& source, const VoxelLevel& target, std::size_t budget, LevelClouds& clouds) {
-  clouds.source = keptSource(source, budget);
+  // The source's normals and the target's tree touch different levels: one core each.
+  parallelFor(
+      2,
+      [&](std::size_t which) {
+        if (which == 0) {
+          clouds.source = keptSource(source, budget);
+        } else {
+          clouds.target_tree.build(target.points().xyz);
+          clouds.pivot = centroid(target.points());
+        }
+      },
+      1);
   clouds.target = &target;
-  clouds.target_tree.build(target.points().xyz);
-  clouds.pivot = centroid(target.points());
 }
 
 /// The target points with the normals of the matched ones, for finishResult.
@@ -103,15 +113,14 @@ double pairWeight(const LevelClouds& c, std::size_t i, std::int32_t j, const Eig
   return weight * (1.0 - u * u) * (1.0 - u * u);
 }
 
-/// The target voxel paired with source point i at q: the nearest one or,
-/// with colour-guided matching, the best of the nearest one's 3 x 3 x 3
-/// neighbourhood by (distance / voxel)^2 + (colour distance / sigma)^2.
+/// The target voxel paired with source point i at q, given the `nearest`
+/// one (at `squared`): that one or, with colour-guided matching, the best of
+/// its 3 x 3 x 3 neighbourhood by (distance / voxel)^2 + (colour distance / sigma)^2.
 /// Nearest-only pairs give point-to-plane no hold along an edge when only
 /// two faces are visible; following the texture gives the in-plane offsets
 /// that the tangential term turns into that hold.
-std::int32_t pairFor(const LevelClouds& c, std::size_t i, const Eigen::Vector3f& q, float max_squared, float& squared,
-                     const MatchRules& rules) {
-  const std::int32_t nearest = c.target_tree.nearest(q, max_squared, squared);
+std::int32_t pairFor(const LevelClouds& c, std::size_t i, const Eigen::Vector3f& q, std::int32_t nearest,
+                     float max_squared, float& squared, const MatchRules& rules) {
   const WorkCloud& target = c.target->points();
   if (nearest < 0 || !rules.use_color || !rules.color_guided || !c.source.hasColor() || !target.hasColor()) return nearest;
   // A nearest voxel of about the same colour is kept: searching its
@@ -155,14 +164,35 @@ void addPair(NormalEquations& equations, const Eigen::Vector3d& q, const Eigen::
 std::vector<Match> matchLevel(const LevelClouds& c, const Pose3& T, double max_distance, const MatchRules& rules,
                               NormalEquations* equations) {
   std::vector<Match> matches;
-  matches.reserve(c.source.size());
+  const std::size_t n = c.source.size();
+  matches.reserve(n);
   const Eigen::Isometry3f Tf = T.cast<float>();
   const Eigen::Matrix3f R = Tf.linear();
   const float max_squared = float(max_distance * max_distance);
-  for (std::size_t i = 0; i < c.source.size(); ++i) {
-    const Eigen::Vector3f q = Tf * c.source.xyz[i];
-    float squared = 0.0f;
-    const std::int32_t j = pairFor(c, i, q, max_squared, squared, rules);
+  // The nearest target voxels on every core: the tree is read-only. The rest
+  // reads the level's normals and neighbours, which are computed on first
+  // use, so it stays on this thread. (Scratch per aligning thread.)
+  // The workers must see this thread's vectors: a thread_local named in the
+  // lambda would be the worker's own.
+  thread_local std::vector<Eigen::Vector3f> moved_scratch;
+  thread_local std::vector<std::int32_t> nearest_scratch;
+  thread_local std::vector<float> squared_scratch;
+  std::vector<Eigen::Vector3f>& moved = moved_scratch;
+  std::vector<std::int32_t>& nearest = nearest_scratch;
+  std::vector<float>& nearest_squared = squared_scratch;
+  moved.resize(n), nearest.resize(n), nearest_squared.resize(n);
+  parallelFor(
+      n,
+      [&](std::size_t i) {
+        moved[i] = Tf * c.source.xyz[i];
+        nearest[i] = c.target_tree.nearest(moved[i], max_squared, nearest_squared[i]);
+      },
+      512);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (nearest[i] < 0) continue;
+    const Eigen::Vector3f& q = moved[i];
+    float squared = nearest_squared[i];
+    const std::int32_t j = pairFor(c, i, q, nearest[i], max_squared, squared, rules);
     if (j < 0) continue;
     const float distance = std::sqrt(squared);
     const double w = pairWeight(c, i, j, R, distance, max_distance, rules);
@@ -220,13 +250,21 @@ class IcpColorPointToPlane final : public Registration {
   }
 
   RegistrationResult doAlign(const PointCloud& source_in, const PointCloud& target_in, const Pose3& guess) override {
-    const WorkCloud source = sanitize(source_in), target = sanitize(target_in);
+    // The two clouds' levels are independent: one core each.
+    WorkCloud source, target;
+    parallelFor(
+        2,
+        [&](std::size_t which) {
+          WorkCloud& cloud = which == 0 ? source : target;
+          cloud = sanitize(which == 0 ? source_in : target_in);
+          if (cloud.size() >= settings_.min_points)
+            buildPyramid(cloud, settings_.levels, which == 0 ? source_levels_ : target_levels_);
+        },
+        1);
     Acceptance acceptance = settings_.acceptance;
     acceptance.weak_directions_allowed =
         rules_.use_color && rules_.color_guided && rules_.tangential_weight > 0.0 && source.hasColor() && target.hasColor();
     if (source.size() < settings_.min_points || target.size() < settings_.min_points) return notAligned(guess);
-    buildPyramid(source, settings_.levels, source_levels_);
-    buildPyramid(target, settings_.levels, target_levels_);
     Pose3 T = guess;
     int iterations = 0;
     bool converged = false;

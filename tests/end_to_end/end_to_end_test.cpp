@@ -46,8 +46,20 @@ nlohmann::json metricsWithoutTimes(const fs::path& run) {
   return metrics;
 }
 
-// Two short loops (a third of a turn each), killed twice: in the first loop
-// and again later, each time right after a checkpoint, as a kill would leave it.
+/// How many checkpoints a finished run wrote (its log has a debug line for each).
+int checkpointsIn(const fs::path& run) {
+  const std::string log = contents(run / "aom.log");
+  int count = 0;
+  for (std::size_t at = log.find("] checkpoint: "); at != std::string::npos; at = log.find("] checkpoint: ", at + 1))
+    ++count;
+  return count;
+}
+
+// A short loop (a third of a turn) that ends the run (no support change is
+// valid after it), killed twice right after a checkpoint, as a kill would
+// leave it: in the loop, and at the last checkpoint, while the loop's Fig. 6
+// figures are still being computed on their own thread (the resumed run
+// computes them again).
 TEST(EndToEnd, AKilledRunResumesToTheResultOfAnUninterruptedOne) {
   TempFolder folder("resume");
   const std::string settings =
@@ -62,8 +74,13 @@ TEST(EndToEnd, AKilledRunResumesToTheResultOfAnUninterruptedOne) {
   ASSERT_EQ(first.exit_code, 75) << first.err;
   ASSERT_TRUE(fs::exists(killed / "checkpoint" / "state.bin"));
   ASSERT_FALSE(fs::exists(killed / "metrics.json"));
-  const CommandResult second = runAom("run --resume " + killed.string() + " --halt-after-steps 9");
-  ASSERT_EQ(second.exit_code, 75) << second.err;
+  // The resumed process counts its own checkpoints: the whole run's last is its (total - 4)-th.
+  const int last_checkpoint = checkpointsIn(whole) - 4;
+  ASSERT_GT(last_checkpoint, 1) << "the reference run wrote too few checkpoints (see " << (whole / "aom.log") << ")";
+  const CommandResult second =
+      runAom("run --resume " + killed.string() + " --halt-after-steps " + std::to_string(last_checkpoint));
+  ASSERT_EQ(second.exit_code, 75) << "no halt at the reference run's last checkpoint " << last_checkpoint << ": "
+                                  << second.err;
   const CommandResult last = runAom("run --resume " + killed.string());
   ASSERT_EQ(last.exit_code, 0) << last.err;
 
@@ -78,6 +95,8 @@ TEST(EndToEnd, AKilledRunResumesToTheResultOfAnUninterruptedOne) {
   EXPECT_FALSE(fs::exists(killed / "checkpoint"));
   const std::string log = contents(killed / "aom.log");
   EXPECT_NE(log.find("resumed from"), std::string::npos);
+  EXPECT_NE(log.find("loop 1: computing the registration quality figures again"), std::string::npos)
+      << "the last checkpoint was expected before loop 1's Fig. 6 figures were ready";
 }
 
 TEST(EndToEnd, ResumeRefusesAFolderWithoutCheckpointByName) {

@@ -338,8 +338,9 @@ class Pipeline::Impl {
 
   /// Fig. 6 is an output only: its K = 100 searches run on a second thread
   /// while the next loop turns (its physics leaves a core free) or the model
-  /// is meshed (one core). The rows are appended on this thread once they are ready,
-  /// at a checkpoint, the next loop's closure or the end; a checkpoint taken
+  /// is meshed (one core). The rows are appended on this thread once they are
+  /// ready: at a checkpoint, at the next loop's end (when its own figures
+  /// start) or at the end of the run; a checkpoint taken
   /// before that counts the loops written, and a resumed run computes the
   /// rest again (resumeQuality).
   void startQuality(const LoopRecord& record) {
@@ -375,6 +376,8 @@ class Pipeline::Impl {
   /// The closed loops whose figures the checkpoint did not have yet.
   void resumeQuality() {
     for (std::size_t l = std::size_t(quality_loops_written_); l < loops_.size(); ++l) {
+      log_.info("loop " + std::to_string(l + 1) + ": computing the registration quality figures again (they were "
+                "still being computed at the checkpoint)");
       startQuality(loops_[l]);
       finishQuality(true);
     }

@@ -230,15 +230,21 @@ TEST(AsiftFeatures, ReusingTheFeaturesOfASharedFrameChangesNothing) {
   expectGoodMotion(reused.guess, truth, 20);
 }
 
+/// The milk box pair 0 -> 15 seen by ASIFT with all of Yu & Morel's views
+/// (first) and with the view schedule `schedule` (second).
+std::pair<Timed, Timed> allViewsAndScheduled(const std::string& schedule) {
+  PluginHost all(configOf("asift", "roll_span_deg: 180"));
+  PluginHost scheduled(configOf("asift", schedule));
+  return {estimateTimed(all.get<FeatureMatcher>(), milkBoxAt(0), milkBoxAt(15)),
+          estimateTimed(scheduled.get<FeatureMatcher>(), milkBoxAt(0), milkBoxAt(15))};
+}
+
 // roll_span_deg splits Yu & Morel's views in two; a pair whose first views
 // give too few inliers is described in the others too. The two sets together
 // must be exactly the full set: the same keypoints, so the same guess.
 TEST(AsiftViewSchedule, TheFirstViewsAndTheMoreViewsTogetherAreTheFullSet) {
-  PluginHost full(configOf("asift", "roll_span_deg: 180"));
-  PluginHost split(configOf("asift", "roll_span_deg: 0, more_views_below_inliers: 100000"));
+  const auto [a, b] = allViewsAndScheduled("roll_span_deg: 0, more_views_below_inliers: 100000");
   const Pose3 truth = trueMotion(milkBoxAt(0), milkBoxAt(15));
-  const Timed a = estimateTimed(full.get<FeatureMatcher>(), milkBoxAt(0), milkBoxAt(15));
-  const Timed b = estimateTimed(split.get<FeatureMatcher>(), milkBoxAt(0), milkBoxAt(15));
   report("asift", "0 -> 15 all views", a, truth);
   report("asift", "0 -> 15 split views", b, truth);
   EXPECT_EQ(a.guess.keypoints_previous, b.guess.keypoints_previous);
@@ -251,11 +257,8 @@ TEST(AsiftViewSchedule, TheFirstViewsAndTheMoreViewsTogetherAreTheFullSet) {
 // The horizontal views alone: fewer keypoints, still the true motion 15 deg
 // apart (a box turning about the table normal foreshortens its faces along x).
 TEST(AsiftViewSchedule, TheHorizontalViewsAloneGiveTheTrueMotionWithFewerKeypoints) {
-  PluginHost full(configOf("asift", "roll_span_deg: 180"));
-  PluginHost horizontal(configOf("asift", "roll_span_deg: 0, more_views_below_inliers: 0"));
+  const auto [a, b] = allViewsAndScheduled("roll_span_deg: 0, more_views_below_inliers: 0");
   const Pose3 truth = trueMotion(milkBoxAt(0), milkBoxAt(15));
-  const Timed a = estimateTimed(full.get<FeatureMatcher>(), milkBoxAt(0), milkBoxAt(15));
-  const Timed b = estimateTimed(horizontal.get<FeatureMatcher>(), milkBoxAt(0), milkBoxAt(15));
   report("asift", "0 -> 15 horizontal", b, truth);
   EXPECT_LT(b.guess.keypoints_previous, a.guess.keypoints_previous / 2);
   expectGoodMotion(b.guess, truth, 20);

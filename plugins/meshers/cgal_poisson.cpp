@@ -14,6 +14,7 @@
 #include "address_ordered_memory.hpp"  // before CGAL: it sets CGAL_ALLOCATOR
 #include <array>
 #include <cmath>
+#include <future>
 #include <unordered_map>
 #include <utility>
 #include <vector>
@@ -102,19 +103,25 @@ class CgalPoisson final : public Mesher {
     seedCgalRandom(context());
     const std::vector<PointNormal> points = orientedPoints(cloud);
     // The spacing of the whole cloud sets the output's resolution, so that
-    // thinning the input only makes the implicit function cheaper.
-    const double spacing = CGAL::compute_average_spacing<CGAL::Sequential_tag>(
-                               points, 6, CGAL::parameters::point_map(PointMap())) * settings_.spacing_factor;
+    // thinning the input only makes the implicit function cheaper. Only the
+    // surface mesher needs it: it is found on a second core while the
+    // implicit function is solved (CGAL's searches, outside this thread's
+    // AddressOrderedMemory, take std::allocator's memory there).
+    std::shared_future<double> spacing_found = std::async(std::launch::async, [this, &points] {
+      return CGAL::compute_average_spacing<CGAL::Sequential_tag>(points, 6, CGAL::parameters::point_map(PointMap())) *
+             settings_.spacing_factor;
+    });
     Mesh mesh;
     if (settings_.input_cell > 0.0) {
-      mesh = poisson(thinned(points), spacing);
+      mesh = poisson(thinned(points), spacing_found);
       // Seen on a one-loop mustard bottle model (open bottom): 13.9 k thinned
       // points gave no level set where all 22.8 k did.
       if (mesh.number_of_faces() == 0)
         log().debug("cgal_poisson: no surface from the points thinned to input_cell cells; using all " +
                     std::to_string(points.size()) + " points");
     }
-    if (mesh.number_of_faces() == 0) mesh = poisson(points, spacing);
+    if (mesh.number_of_faces() == 0) mesh = poisson(points, spacing_found);
+    const double spacing = spacing_found.get();
     if (mesh.number_of_faces() == 0)
       throw Error(detail::who(context()) + ": the Poisson level set has no surface inside the bounds (" +
                   std::to_string(points.size()) + " points); the cloud may be too sparse or flat to enclose a volume");
@@ -180,7 +187,7 @@ class CgalPoisson final : public Mesher {
   }
 
   // CGAL's poisson_surface_reconstruction_delaunay, with Manifold_tag so that the result is closed.
-  Mesh poisson(const std::vector<PointNormal>& points, double spacing) const {
+  Mesh poisson(const std::vector<PointNormal>& points, const std::shared_future<double>& spacing_found) const {
     // First, so that it outlives every CGAL object below; the returned
     // Surface_mesh keeps its data in std::vectors, outside it.
     const AddressOrderedMemory memory;
@@ -190,6 +197,7 @@ class CgalPoisson final : public Mesher {
                   " points; check that the normals are oriented consistently (outwards)");
     const K::Sphere_3 bounds = function.bounding_sphere();
     const double radius = 5.0 * std::sqrt(bounds.squared_radius());
+    const double spacing = spacing_found.get();
     const double dichotomy = settings_.sm_distance * spacing / 1000.0;
     const Surface surface(function, K::Sphere_3(function.get_inner_point(), radius * radius), dichotomy / radius);
     const CGAL::Surface_mesh_default_criteria_3<Tr> criteria(settings_.sm_angle, settings_.sm_radius * spacing,

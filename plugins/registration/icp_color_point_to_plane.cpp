@@ -171,9 +171,9 @@ std::vector<Match> matchLevel(const LevelClouds& c, const Pose3& T, double max_d
   const float max_squared = float(max_distance * max_distance);
   // The nearest target voxels on every core: the tree is read-only. The rest
   // reads the level's normals and neighbours, which are computed on first
-  // use, so it stays on this thread. (Scratch per aligning thread.)
-  // The workers must see this thread's vectors: a thread_local named in the
-  // lambda would be the worker's own.
+  // use, so it stays on this thread. The scratch is this (aligning) thread's,
+  // passed to the workers by reference: a thread_local named inside the
+  // lambda would be each worker's own.
   thread_local std::vector<Eigen::Vector3f> moved_scratch;
   thread_local std::vector<std::int32_t> nearest_scratch;
   thread_local std::vector<float> squared_scratch;

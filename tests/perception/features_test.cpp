@@ -187,6 +187,17 @@ TEST_P(FeatureMatcherOnMilkBox, AMaskOfAnotherSizeIsRefusedByName) {
   }
 }
 
+/// Two estimates that must be the same: keypoints, matches, inliers, pose and pairs.
+void expectSameGuess(const InitialGuess& a, const InitialGuess& b) {
+  EXPECT_EQ(a.keypoints_previous, b.keypoints_previous);
+  EXPECT_EQ(a.keypoints_current, b.keypoints_current);
+  EXPECT_EQ(a.matches, b.matches);
+  EXPECT_EQ(a.inliers, b.inliers);
+  EXPECT_EQ(a.T_previous_current.matrix(), b.T_previous_current.matrix());
+  ASSERT_EQ(a.inlier_pairs.size(), b.inlier_pairs.size());
+  for (std::size_t i = 0; i < a.inlier_pairs.size(); ++i) EXPECT_EQ(a.inlier_pairs[i], b.inlier_pairs[i]) << i;
+}
+
 TEST_P(FeatureMatcherOnMilkBox, TheSameSeedGivesTheSameResult) {
   const TruthFrame& previous = milkBoxAt(0);
   const TruthFrame& current = milkBoxAt(15);
@@ -194,14 +205,7 @@ TEST_P(FeatureMatcherOnMilkBox, TheSameSeedGivesTheSameResult) {
     PluginHost host("seed: 7\n" + configOf(GetParam()));
     return host.get<FeatureMatcher>().estimate(previous.frame, previous.mask, current.frame, current.mask);
   };
-  const InitialGuess a = run();
-  const InitialGuess b = run();
-  EXPECT_EQ(a.keypoints_previous, b.keypoints_previous);
-  EXPECT_EQ(a.matches, b.matches);
-  EXPECT_EQ(a.inliers, b.inliers);
-  EXPECT_EQ(a.T_previous_current.matrix(), b.T_previous_current.matrix());
-  ASSERT_EQ(a.inlier_pairs.size(), b.inlier_pairs.size());
-  for (std::size_t i = 0; i < a.inlier_pairs.size(); ++i) EXPECT_EQ(a.inlier_pairs[i], b.inlier_pairs[i]) << i;
+  expectSameGuess(run(), run());
 }
 
 INSTANTIATE_TEST_SUITE_P(Plugins, FeatureMatcherOnMilkBox, ::testing::ValuesIn(kAllPlugins),
@@ -223,10 +227,7 @@ TEST(AsiftFeatures, ReusingTheFeaturesOfASharedFrameChangesNothing) {
   const Pose3 truth = trueMotion(milkBoxAt(15), milkBoxAt(40));
   report("asift", "15 -> 40 reused", reused, truth);
   report("asift", "15 -> 40 anew", anew, truth);
-  EXPECT_EQ(reused.guess.keypoints_previous, anew.guess.keypoints_previous);
-  EXPECT_EQ(reused.guess.matches, anew.guess.matches);
-  EXPECT_EQ(reused.guess.inliers, anew.guess.inliers);
-  EXPECT_EQ(reused.guess.T_previous_current.matrix(), anew.guess.T_previous_current.matrix());
+  expectSameGuess(reused.guess, anew.guess);
   expectGoodMotion(reused.guess, truth, 20);
 }
 
@@ -247,11 +248,7 @@ TEST(AsiftViewSchedule, TheFirstViewsAndTheMoreViewsTogetherAreTheFullSet) {
   const Pose3 truth = trueMotion(milkBoxAt(0), milkBoxAt(15));
   report("asift", "0 -> 15 all views", a, truth);
   report("asift", "0 -> 15 split views", b, truth);
-  EXPECT_EQ(a.guess.keypoints_previous, b.guess.keypoints_previous);
-  EXPECT_EQ(a.guess.keypoints_current, b.guess.keypoints_current);
-  EXPECT_EQ(a.guess.matches, b.guess.matches);
-  EXPECT_EQ(a.guess.inliers, b.guess.inliers);
-  EXPECT_EQ(a.guess.T_previous_current.matrix(), b.guess.T_previous_current.matrix());
+  expectSameGuess(a.guess, b.guess);
 }
 
 // The horizontal views alone: fewer keypoints, still the true motion 15 deg

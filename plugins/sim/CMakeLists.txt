@@ -7,6 +7,14 @@ find_package(embree 3 REQUIRED)
 find_package(orocos_kdl REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 
+# The arms' verdicts from the hand's own sensors (outcome/): built on its own
+# with no include path into this folder, so the physics and with it the
+# object's pose and speed cannot be reached from them (test
+# sim.ArmOutcomeUsesNoObjectState checks the arms' sources too).
+add_library(aom_sim_outcome STATIC outcome/arm_sensors.cpp)
+set_target_properties(aom_sim_outcome PROPERTIES POSITION_INDEPENDENT_CODE ON
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+
 add_library(aom_sim_core STATIC
   objects_generated.cpp
   objects_builder.cpp
@@ -22,7 +30,7 @@ add_library(aom_sim_core STATIC
   renderer.cpp)
 target_include_directories(aom_sim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(aom_sim_core
-  PUBLIC aom::sdk
+  PUBLIC aom::sdk aom_sim_outcome
   PRIVATE mujoco::mujoco embree ${orocos_kdl_LIBRARIES} opencv_core opencv_imgproc opencv_imgcodecs)
 # The ChArUco board on the table (calibration_board) needs OpenCV's aruco (libopencv-contrib-dev).
 find_package(OpenCV 4 QUIET COMPONENTS aruco)

@@ -9,6 +9,7 @@
 #include <aom/world.hpp>
 
 #include "manipulation_plans.hpp"
+#include "outcome/arm_sensors.hpp"
 #include "sim_world.hpp"
 #include "wam_kinematics.hpp"
 
@@ -17,6 +18,17 @@ namespace aom::sim {
 namespace {
 
 Eigen::Vector3d vector3(const std::vector<double>& v) { return {v[0], v[1], v[2]}; }
+
+/// The floating gripper's finger encoders and its load, as a wrist sensor reads them.
+class GripperSensors final : public ArmSensors {
+ public:
+  explicit GripperSensors(const Physics& physics) : physics_(physics) {}
+  double fingerOpening() const override { return physics_.fingerOpening(); }
+  double heldLoad() const override { return physics_.heldLoad(); }
+
+ private:
+  const Physics& physics_;
+};
 
 class SimArm final : public Arm, private MotionCostModel {
  public:
@@ -89,28 +101,24 @@ class SimArm final : public Arm, private MotionCostModel {
       log().debug(line.str());
     }
     Physics& physics = world_->physics();
-    const Pose3 before = physics.objectPose();
     physics.setOpening(0.0, 0.3);
-    bool touched = false;
+    FeltMotion during_push;
     for (const Waypoint& w : plan) {
       const MotionReport report = physics.moveGripper(w.T_W_G, speed_ * w.speed_scale, angular_speed_);
-      touched |= report.touched_object;
       if (report.unstable) return failure("physics unstable during '" + std::string(w.name) + "'");
       trace(w.name, report);
-      // The free-space move from the park pose runs down to safe_height over the
-      // object: a spray bottle 262 mm tall was knocked over there (tilted 56 deg
-      // before the push began), which looked like a push that tipped it.
-      if (report.touched_object && &w == &plan.front()) {
-        std::ostringstream why;
-        why << "the gripper hit the object on its way down to '" << w.name << "' at " << safe_height_
-            << " m above the table (safe_height): set the arm's safe_height above the object's top";
-        return failure(why.str());
+      if (&w == &plan.front()) {
+        if (std::string problem = descentProblem({report.touched_object, false}, w.name, safe_height_); !problem.empty())
+          return failure(problem);
+      } else {
+        during_push.contact |= report.touched_object;
       }
     }
     physics.settle(1.0);
     trace("settled");
-    if (std::string problem = pushOutcomeProblem(physics, before, touched, "the gripper"); !problem.empty())
-      return failure(problem);
+    world_->afterArmAction(false);
+    // Whether the object turned, slid, tipped or left the table is the camera's call.
+    if (std::string problem = pushProblem(during_push.contact, "the gripper"); !problem.empty()) return failure(problem);
     return {true, "pushed", physics.time(), Pose3::Identity()};
   }
 
@@ -120,16 +128,15 @@ class SimArm final : public Arm, private MotionCostModel {
     for (const GraspPlan& step : steps)
       if (const MotionEstimate reach = estimatePath(allWaypoints(step)); !reach.reachable) return failure(reach.reason);
     Physics& physics = world_->physics();
-    const Eigen::Vector3d support_O = supportSideInObject(physics, action);
     Pose3 intended = Pose3::Identity();
     for (const GraspPlan& step : steps) {
       if (std::string problem = executeStep(step); !problem.empty()) return failure(problem);
       intended = settledMotion(step) * intended;
     }
-    if (std::string problem = supportOutcomeProblem(physics, support_O); !problem.empty()) return failure(problem);
-    ActionResult result{true, "support changed: " + action.task.name() + (steps.size() > 1 ? " in two steps" : ""),
-                        physics.time(), intended};
-    return result;
+    world_->afterArmAction(true);
+    // Which side ended down is the camera's call (the pipeline registers the next view to the model).
+    return {true, "support changed: " + action.task.name() + (steps.size() > 1 ? " in two steps" : ""),
+            physics.time(), intended};
   }
 
  private:
@@ -142,7 +149,7 @@ class SimArm final : public Arm, private MotionCostModel {
   /// Carries out one grasp-turn-place; "" on success, else the named failure.
   std::string executeStep(const GraspPlan& plan) {
     Physics& physics = world_->physics();
-    const double start_z = physics.objectPose().translation().z();
+    const GripperSensors sensors(physics);
     physics.setOpening(plan.open_width, 0.4);
     for (const Waypoint& w : plan.reach) {
       if (physics.moveGripper(w.T_W_G, speed_ * w.speed_scale, angular_speed_).unstable) return "physics unstable";
@@ -156,10 +163,10 @@ class SimArm final : public Arm, private MotionCostModel {
     for (int k = 1; k <= kCloseSteps; ++k) physics.setOpening(plan.open_width * (1.0 - double(k) / kCloseSteps), 0.02);
     physics.setOpening(0.0, 0.3);
     trace("closed");
-    if (physics.fingerOpening() < 0.005) return "grasp slipped: nothing between the fingers after closing";
+    if (std::string problem = closedGraspProblem(sensors); !problem.empty()) return problem;
     physics.moveGripper(plan.lifted, push_speed_, angular_speed_);
     trace("lifted");
-    if (physics.objectPose().translation().z() < start_z + 0.02) return "grasp slipped: the object stayed on the table when lifted";
+    if (std::string problem = liftedGraspProblem(sensors); !problem.empty()) return problem;
     physics.moveGripper(plan.rotated, speed_, angular_speed_ * 0.5);
     trace("turned");
     physics.moveGripper(plan.placed, push_speed_, angular_speed_);
@@ -169,7 +176,7 @@ class SimArm final : public Arm, private MotionCostModel {
     physics.moveGripper(plan.retreat, push_speed_, angular_speed_);
     park(plan.clear_height);
     physics.settle(2.0);
-    return onTableProblem();
+    return "";
   }
 
   // --- plans -------------------------------------------------------------
@@ -239,21 +246,17 @@ class SimArm final : public Arm, private MotionCostModel {
 
   // --- outcome -----------------------------------------------------------
 
-  /// Where object and gripper are after a phase, the object's z axis from vertical,
-  /// and the highest contact of the phase's motion (debug log).
+  /// What the hand senses after a phase: where it is, its opening, the load
+  /// it carries and the highest contact of the phase's motion (debug log).
   void trace(const char* phase, const MotionReport& report = {}) const {
     const Physics& physics = world_->physics();
     std::ostringstream line;
     line.precision(3);
-    const Pose3 T = physics.objectPose();
-    const double tilt_deg = std::acos(std::clamp(T.linear()(2, 2), -1.0, 1.0)) * 180 / M_PI;
-    line << phase << ": object at " << T.translation().transpose() << " tilted " << tilt_deg << " deg, gripper at "
-         << physics.gripperPose().translation().transpose() << ", opening " << physics.fingerOpening();
-    if (report.touched_object) line << ", touched up to " << report.highest_contact << " m";
+    line << phase << ": gripper at " << physics.gripperPose().translation().transpose() << ", opening "
+         << physics.fingerOpening() << ", load " << physics.heldLoad() << " N";
+    if (report.touched_object) line << ", contact up to " << report.highest_contact << " m";
     log().debug(line.str());
   }
-
-  std::string onTableProblem() const { return objectOffTableProblem(world_->physics()); }
 
   ActionResult failure(const std::string& reason) {
     park(0.6);

@@ -1,7 +1,5 @@
 #include "manipulation_plans.hpp"
 
-#include "physics.hpp"
-
 #include <algorithm>
 #include <cmath>
 
@@ -157,41 +155,6 @@ ObbSide sideFacingUp(const Obb& obb) {
     if (z > best_z) best_z = z, best = static_cast<ObbSide>(i);
   }
   return best;
-}
-
-std::string objectOffTableProblem(const Physics& physics) {
-  const Pose3 T = physics.objectPose();
-  const Eigen::Vector2d half = physics.config().table_size / 2;
-  if (std::abs(T.translation().x()) > half.x() || std::abs(T.translation().y()) > half.y() || T.translation().z() < -0.02)
-    return "object left the table";
-  return "";
-}
-
-std::string objectProblem(const Physics& physics) {
-  if (std::string problem = objectOffTableProblem(physics); !problem.empty()) return problem;
-  if (physics.objectSpeed() > 0.05) return "object fell or tipped: still moving after the push";
-  return "";
-}
-
-std::string pushOutcomeProblem(const Physics& physics, const Pose3& before, bool touched, const std::string& mover) {
-  if (!touched) return "no contact: " + mover + " never touched the object";
-  if (std::string problem = objectProblem(physics); !problem.empty()) return problem;
-  const Eigen::Vector3d down_O = before.linear().transpose() * -Eigen::Vector3d::UnitZ();
-  if ((physics.objectPose().linear() * down_O).dot(-Eigen::Vector3d::UnitZ()) < std::cos(20.0 * M_PI / 180.0))
-    return "object fell or tipped: it no longer stands on the side it stood on";
-  return "";
-}
-
-Eigen::Vector3d supportSideInObject(const Physics& physics, const SupportChangeAction& action) {
-  return physics.objectPose().linear().transpose() * (action.obb.T_W_B.linear() * sideNormal(action.task.support));
-}
-
-std::string supportOutcomeProblem(const Physics& physics, const Eigen::Vector3d& support_O) {
-  if (std::string problem = objectOffTableProblem(physics); !problem.empty()) return problem;
-  const Eigen::Vector3d down_now = physics.objectPose().linear() * support_O;
-  if (down_now.dot(-Eigen::Vector3d::UnitZ()) < std::cos(25.0 * M_PI / 180.0))
-    return "object fell or tipped: the requested side does not face the table";
-  return "";
 }
 
 }  // namespace aom::sim

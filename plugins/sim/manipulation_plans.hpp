@@ -66,21 +66,4 @@ Pose3 settledMotion(const GraspPlan& step);
 
 ObbSide sideFacingUp(const Obb& obb);
 
-class Physics;
-/// Why the object's state ends an action as failed ("" when it does not):
-/// off the table, or still moving after the gripper let go (fell or tipped).
-std::string objectOffTableProblem(const Physics& physics);
-std::string objectProblem(const Physics& physics);
-
-/// After a push has run and the physics settled: why it failed ("" when it
-/// did not): `mover` never touched the object, the object left the table or
-/// is still moving, or it no longer stands on the side it stood on `before`.
-std::string pushOutcomeProblem(const Physics& physics, const Pose3& before, bool touched, const std::string& mover);
-
-/// The side a support change puts down, in the object's own frame (checked
-/// against the object's pose once the change is done).
-Eigen::Vector3d supportSideInObject(const Physics& physics, const SupportChangeAction& action);
-/// After a support change: the object off the table, or `support_O` not facing it ("" when it is).
-std::string supportOutcomeProblem(const Physics& physics, const Eigen::Vector3d& support_O);
-
 }  // namespace aom::sim

@@ -13,12 +13,25 @@
 
 #include "manipulation_plans.hpp"
 #include "mjcf_compose.hpp"
+#include "outcome/arm_sensors.hpp"
 #include "robot_controller.hpp"
 #include "sim_world.hpp"
 
 namespace aom::sim {
 
 namespace {
+
+/// The robot hand's finger encoders and its load, as a wrist sensor reads them.
+class HandSensors final : public ArmSensors {
+ public:
+  HandSensors(const RobotController& controller, const Physics& physics) : controller_(controller), physics_(physics) {}
+  double fingerOpening() const override { return controller_.opening(); }
+  double heldLoad() const override { return physics_.heldLoad(); }
+
+ private:
+  const RobotController& controller_;
+  const Physics& physics_;
+};
 
 constexpr double kDeg = M_PI / 180.0;
 
@@ -117,17 +130,17 @@ class MjcfArm final : public Arm, private MotionCostModel {
     }
     if (!motion.reachable) return failure(motion.reason);
     Physics& physics = world_->physics();
-    const Pose3 before = physics.objectPose();
     if (controller_->hasGripper()) controller_->setOpening(0.0, 0.3);
-    bool touched = false;
+    FeltMotion during_push;
     for (const JointSegment& segment : motion.segments) {
       const MotionReport report = controller_->execute(segment);
-      touched |= report.touched_object;
+      during_push.contact |= report.touched_object;
       if (report.unstable) return failure("physics unstable during '" + std::string(segment.name) + "'");
     }
     physics.settle(1.0);
-    if (std::string problem = pushOutcomeProblem(physics, before, touched, "the robot"); !problem.empty())
-      return failure(problem);
+    world_->afterArmAction(false);
+    // Whether the object turned, slid, tipped or left the table is the camera's call.
+    if (std::string problem = pushProblem(during_push.contact, "the robot"); !problem.empty()) return failure(problem);
     return {true, "pushed", physics.time(), Pose3::Identity()};
   }
 
@@ -137,13 +150,13 @@ class MjcfArm final : public Arm, private MotionCostModel {
     if (!steps.front().problem.empty()) return failure(steps.front().problem);
     if (const MotionEstimate reach = estimateSupportChange(action); !reach.reachable) return failure(reach.reason);
     Physics& physics = world_->physics();
-    const Eigen::Vector3d support_O = supportSideInObject(physics, action);
     Pose3 intended = Pose3::Identity();
     for (const GraspPlan& step : steps) {
       if (std::string problem = executeStep(step); !problem.empty()) return failure(problem);
       intended = settledMotion(step) * intended;
     }
-    if (std::string problem = supportOutcomeProblem(physics, support_O); !problem.empty()) return failure(problem);
+    world_->afterArmAction(true);
+    // Which side ended down is the camera's call (the pipeline registers the next view to the model).
     return {true, "support changed: " + action.task.name() + (steps.size() > 1 ? " in two steps" : ""), physics.time(),
             intended};
   }
@@ -242,23 +255,23 @@ class MjcfArm final : public Arm, private MotionCostModel {
   /// Carries out one grasp-turn-place; "" on success, else the named failure.
   std::string executeStep(const GraspPlan& plan) {
     Physics& physics = world_->physics();
-    const double start_z = physics.objectPose().translation().z();
+    const HandSensors sensors(*controller_, physics);
     controller_->setOpening(plan.open_width, 0.6);
     if (std::string problem = move(plan.reach, speed_, angular_speed_); !problem.empty()) return problem;
     // Close by ramping the fingers' target (a step slams them into the object), then hold.
     constexpr int kCloseSteps = 25;
     for (int k = 1; k <= kCloseSteps; ++k) controller_->setOpening(plan.open_width * (1.0 - double(k) / kCloseSteps), 0.02);
     controller_->setOpening(0.0, 0.6);
-    if (controller_->opening() < 0.005) return "grasp slipped: nothing between the fingers after closing";
+    if (std::string problem = closedGraspProblem(sensors); !problem.empty()) return problem;
     if (std::string problem = move({{"lift", plan.lifted}}, push_speed_, angular_speed_); !problem.empty()) return problem;
-    if (physics.objectPose().translation().z() < start_z + 0.02) return "grasp slipped: the object stayed on the table when lifted";
+    if (std::string problem = liftedGraspProblem(sensors); !problem.empty()) return problem;
     if (std::string problem = move({{"turn", plan.rotated}}, speed_, angular_speed_ * 0.5); !problem.empty()) return problem;
     if (std::string problem = move({{"place", plan.placed}}, push_speed_, angular_speed_); !problem.empty()) return problem;
     controller_->setOpening(plan.open_width, 0.8);
     if (std::string problem = move({{"retreat", plan.retreat}}, push_speed_, angular_speed_); !problem.empty()) return problem;
     park(plan.clear_height);
     physics.settle(2.0);
-    return onTableProblem();
+    return "";
   }
 
   // --- reach and cost ------------------------------------------------------
@@ -298,8 +311,6 @@ class MjcfArm final : public Arm, private MotionCostModel {
   }
 
   // --- outcome -----------------------------------------------------------
-
-  std::string onTableProblem() const { return objectOffTableProblem(world_->physics()); }
 
   ActionResult failure(const std::string& reason) {
     park(0.0);

@@ -309,6 +309,37 @@ double Physics::objectSpeed() const {
   return v.head<3>().norm() + 0.1 * v.tail<3>().norm();
 }
 
+double Physics::heldLoad() const {
+  const mjModel* m = impl_->model;
+  mjData* d = impl_->data;
+  double load = 0.0;
+  for (int i = 0; i < d->ncon; ++i) {
+    const mjContact& c = d->contact[i];
+    const int b1 = m->geom_bodyid[c.geom1], b2 = m->geom_bodyid[c.geom2];
+    const bool on1 = impl_->isGripperBody(b1), on2 = impl_->isGripperBody(b2);
+    if (on1 == on2 || b1 == 0 || b2 == 0) continue;  // within the hand, or the robot's base on the world
+    mjtNum f[6];
+    mj_contactForce(m, d, i, f);
+    // The contact frame's rows are in the world frame; f acts on geom2 along the normal.
+    double fz = 0.0;
+    for (int k = 0; k < 3; ++k) fz += c.frame[3 * k + 2] * f[k];
+    load += on2 ? fz : -fz;
+  }
+  return std::abs(load);
+}
+
+void Physics::placeObject(const Pose3& T_W_O) {
+  const mjModel* m = impl_->model;
+  mjData* d = impl_->data;
+  const int joint = m->body_jntadr[impl_->object_body];
+  mjtNum* q = d->qpos + m->jnt_qposadr[joint];
+  const Eigen::Quaterniond r(T_W_O.linear());
+  for (int k = 0; k < 3; ++k) q[k] = T_W_O.translation()[k];
+  q[3] = r.w(), q[4] = r.x(), q[5] = r.y(), q[6] = r.z();
+  for (int k = 0; k < 6; ++k) d->qvel[m->jnt_dofadr[joint] + k] = 0.0;
+  mj_forward(m, d);
+}
+
 namespace {
 void requireGripper(const Physics& physics, const char* what) {
   if (physics.hasRobot())

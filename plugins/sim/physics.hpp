@@ -82,6 +82,13 @@ class Physics {
   Pose3 gripperPose() const;         ///< tool point between the finger tips, z along the fingers
   double fingerOpening() const;      ///< metres between the pads
   std::vector<GripperPart> gripperParts() const;
+  /// The vertical force (N) the gripper's or robot's bodies feel from their
+  /// contacts now: what a tared wrist force/torque sensor reads as the load
+  /// it carries. The squeeze of opposite fingers cancels out.
+  double heldLoad() const;
+
+  /// Puts the object at `T_W_O` at rest (mujoco_world's test disturbances only).
+  void placeObject(const Pose3& T_W_O);
 
   /// Moves the gripper's target along a straight line (position and slerped
   /// orientation) at the given speeds while the physics runs, then lets it settle.

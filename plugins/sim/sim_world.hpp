@@ -29,6 +29,9 @@ class SimWorld {
   /// (mjcf_arm, while it is configured, before any action), runs `prepare`
   /// on it (the arm's home pose) and settles the object again. Once per world.
   virtual void attachRobot(const RobotConfig& robot, const std::function<void(Physics&)>& prepare) = 0;
+  /// The arms call this after every push and support change they carried
+  /// out: the world's test disturbances (`test_disturbance`) act here.
+  virtual void afterArmAction(bool support_change) = 0;
 };
 
 /// The SimWorld behind a world instance, or a ConfigError naming `key`.

@@ -70,7 +70,39 @@ class MujocoWorld final : public World, public SimWorld {
     s.reals("landmark_sheets", {}, "m, m, deg, m, m",
             "white sheets on the table, five numbers each: centre x, y, yaw of the first side from +x, its "
             "length, the other side's length (A4 first side 0.21, other 0.297)");
+    // Test hooks: the world moves the object itself, as a person or a slipping
+    // object might, while the arm reports that its action went as planned.
+    s.choice("test_disturbance", "none", {"none", "tip", "off_table"},
+             "test hook: after the chosen arm action the object is tipped onto a neighbouring face (a quarter turn "
+             "about the table's test_disturbance_axis) or put off the table; none in modelling runs");
+    s.choice("test_disturbance_axis", "x", {"x", "y"}, "test hook: the table axis a tip turns the object about");
+    s.choice("test_disturbance_on", "push", {"push", "support_change"}, "test hook: the kind of action it follows");
+    s.integer("test_disturbance_after", 1, "", "test hook: the number of that kind of action it follows, from 1")
+        .range(1, 100000);
     return s;
+  }
+
+  void afterArmAction(bool support_change) override {
+    int& seen = support_change ? support_changes_seen_ : pushes_seen_;
+    ++seen;
+    if (disturbance_ == "none" || support_change != disturb_on_support_change_ || seen != disturb_after_) return;
+    Pose3 T = physics_->objectPose();
+    if (disturbance_ == "tip") {
+      const Eigen::Vector3d centre = T * object_.bounds().center().cast<double>();
+      const Eigen::Vector3d axis = disturb_axis_ == "x" ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+      const Eigen::Matrix3d R = Eigen::AngleAxisd(M_PI / 2, axis).toRotationMatrix();
+      T.linear() = R * T.linear();
+      T.translation() = centre - T.linear() * object_.bounds().center().cast<double>();
+      double lowest = 1e9;
+      for (const Eigen::Vector3f& v : object_.mesh.positions) lowest = std::min(lowest, (T * v.cast<double>()).z());
+      T.translation().z() += 0.002 - lowest;
+    } else {
+      T.translation() = Eigen::Vector3d(0.0, -(physics_->config().table_size.y() / 2 + 0.4), -0.3);
+    }
+    physics_->placeObject(T);
+    physics_->settle(2.0);
+    log().warn("test_disturbance: the object was " + std::string(disturbance_ == "tip" ? "tipped onto another face" : "put off the table") +
+               " after " + (support_change ? "support change " : "push ") + std::to_string(seen));
   }
 
   Physics& physics() override { return *physics_; }
@@ -130,6 +162,10 @@ class MujocoWorld final : public World, public SimWorld {
     decor.landmark_sheets = readLandmarkSheets(params.reals("landmark_sheets"), decor);
     decor_ = makeDecor(decor, rng);
     settle_seconds_ = params.real("settle_seconds");
+    disturbance_ = params.text("test_disturbance");
+    disturb_on_support_change_ = params.text("test_disturbance_on") == "support_change";
+    disturb_after_ = int(params.integer("test_disturbance_after"));
+    disturb_axis_ = params.text("test_disturbance_axis");
     physics_->settle(settle_seconds_);
     log().info("object '" + object_.name + "' (" + object_.source + ") settled after " +
                std::to_string(physics_->time()) + " s of simulated time");
@@ -138,8 +174,14 @@ class MujocoWorld final : public World, public SimWorld {
   void doAdvance(double seconds) override { physics_->advance(seconds); }
   double doTime() const override { return physics_->time(); }
   const GroundTruth* doGroundTruth() const override { return truth_.get(); }
-  void onSaveState(StateWriter& out) const override { physics_->saveState(out); }
-  void onRestoreState(StateReader& in) override { physics_->restoreState(in); }
+  void onSaveState(StateWriter& out) const override {
+    physics_->saveState(out);
+    out.put(pushes_seen_), out.put(support_changes_seen_);
+  }
+  void onRestoreState(StateReader& in) override {
+    physics_->restoreState(in);
+    in.get(pushes_seen_), in.get(support_changes_seen_);
+  }
 
  private:
   /// `landmark_sheets` as sheets, checked: five numbers each, sides in (0, 1] m, centres on the table.
@@ -236,6 +278,11 @@ class MujocoWorld final : public World, public SimWorld {
   std::unique_ptr<ObjectTruth> truth_;
   std::vector<Decor> decor_;
   double settle_seconds_ = 2.0;
+  std::string disturbance_ = "none";
+  bool disturb_on_support_change_ = false;
+  int disturb_after_ = 1;
+  std::string disturb_axis_ = "x";
+  int pushes_seen_ = 0, support_changes_seen_ = 0;  ///< arm actions so far, for the test disturbance
 };
 
 }  // namespace

@@ -98,6 +98,32 @@ TEST(RecordingCameraFile, RoundTripsAndNamesFileLineKeyAndFix) {
   EXPECT_FALSE(rounded.intrinsics);
 }
 
+// Recordings made before the arms reported only what they sensed carry
+// failures the simulator read from the object's true state; those are
+// ignored on reading (the pipeline judges the frames), the sensed ones kept.
+TEST(RecordingActions, TruthBasedFailuresOfOlderRecordingsAreIgnoredAndSensedOnesKept) {
+  TempFolder folder("old_actions");
+  const auto withoutOutcome = [](std::string line) {
+    const std::string key = ",\"outcome\":\"sensed\"";
+    const std::size_t at = line.find(key);
+    EXPECT_NE(at, std::string::npos) << line;
+    return at == std::string::npos ? line : line.erase(at, key.size());
+  };
+  RecordedAction tipped = recordedPush(0, 0, false, "object fell or tipped: it no longer stands on the side it stood on");
+  RecordedAction missed = recordedPush(0, 1, false, "no contact: the gripper never touched the object");
+  missed.index = 1;
+  RecordedAction sensed = recordedPush(0, 2, false, "object fell or tipped: a sensed message kept as it is");
+  sensed.index = 2;
+  write(folder.path() / "actions.jsonl",
+        withoutOutcome(toJsonLine(tipped)) + "\n" + withoutOutcome(toJsonLine(missed)) + "\n" + toJsonLine(sensed) + "\n");
+  const auto actions = readActions((folder.path() / "actions.jsonl").string());
+  ASSERT_EQ(actions.size(), 3u);
+  EXPECT_TRUE(actions[0].result.success) << actions[0].result.message;
+  EXPECT_NE(actions[0].result.message.find("came from the simulator's truth"), std::string::npos);
+  EXPECT_FALSE(actions[1].result.success) << "contact is what an arm senses";
+  EXPECT_FALSE(actions[2].result.success) << "a line with \"outcome\" is taken as written";
+}
+
 TEST(RecordingActions, RoundTripAndRefuseIncompleteLines) {
   TempFolder folder("actions");
   RecordedAction push = recordedPush(1, 3, false, "no contact");

@@ -3,6 +3,9 @@
 // Ground truth chooses actions here only; the pipeline never sees it.
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <regex>
 
 #include <gtest/gtest.h>
 
@@ -470,6 +473,54 @@ TEST(SimArm, ReportsWhichOfTheSeventeenTasksTheWamReaches) {
   }
   std::cout << reachable << " of 17 tasks reachable for the milk box from the default WAM base\n";
   EXPECT_GT(reachable, 0);
+}
+
+// The arms report only what a robot's own sensors give. A push whose fingers
+// pass beside the box: the arm says so from contact alone, and nothing moved.
+TEST(SimArm, APushThatMissesTheObjectIsReportedFromContactAlone) {
+  SimHost sim(kWorld + kFreeArm);
+  const Pose3 before = sim.truth().objectPose();
+  PushAction beside;
+  beside.contact_W = before.translation() + Eigen::Vector3d(0.0, -0.25, 0.0);  // 0.12 m clear of the box's end
+  beside.contact_W.z() = 0.05;
+  beside.direction_W = Eigen::Vector3d::UnitX();
+  beside.distance = 0.03;
+  const ActionResult result = sim.arm().push(beside);
+  EXPECT_FALSE(result.success);
+  EXPECT_EQ(result.message.rfind("no contact", 0), 0u) << result.message;
+  EXPECT_LT((sim.truth().objectPose().translation() - before.translation()).norm(), 1e-3) << "nothing moved";
+}
+
+// A tip after a push is the camera's to find: the arm still reports the push as done.
+TEST(SimWorld, TheTipDisturbanceTurnsTheObjectOntoAnotherFaceWhileTheArmReportsAPush) {
+  SimHost sim("world: {plugin: mujoco_world, paper_sheets: 0, test_disturbance: tip, test_disturbance_after: 1}\n" +
+              kFreeArm);
+  const ActionResult result = sim.arm().push(turningPush(sim.truth().objectPose(), 0));
+  EXPECT_TRUE(result.success) << result.message;
+  EXPECT_NEAR(aom::test::tiltOf(sim.truth().objectPose()) * 180 / M_PI, 90.0, 5.0);
+}
+
+// The arms' verdicts come from outcome/ (compiled without a path to the
+// physics); the arms' own sources must not read the object's state either.
+TEST(SimArm, ArmOutcomeUsesNoObjectState) {
+  const fs::path sim_dir = fs::path(AOM_SOURCE_DIR) / "plugins" / "sim";
+  std::vector<fs::path> files = {sim_dir / "arm_plugin.cpp", sim_dir / "mjcf_arm.cpp", sim_dir / "robot_controller.cpp",
+                                 sim_dir / "robot_controller.hpp", sim_dir / "manipulation_plans.cpp",
+                                 sim_dir / "manipulation_plans.hpp"};
+  for (const auto& entry : fs::directory_iterator(sim_dir / "outcome")) files.push_back(entry.path());
+  const std::regex object_state(R"(objectPose|objectSpeed|object_body|placeObject|groundTruth|GroundTruth)");
+  const std::regex physics_include(R"(#include\s+"(\.\./)?physics\.hpp")");
+  for (const fs::path& file : files) {
+    std::ifstream in(file);
+    ASSERT_TRUE(in) << file;
+    int line_number = 0;
+    for (std::string line; std::getline(in, line);) {
+      ++line_number;
+      EXPECT_FALSE(std::regex_search(line, object_state)) << file.string() << ":" << line_number << ": " << line;
+      if (file.parent_path().filename() == "outcome")
+        EXPECT_FALSE(std::regex_search(line, physics_include)) << file.string() << ":" << line_number << ": " << line;
+    }
+  }
 }
 
 TEST(SimWorld, BadInputIsAClearError) {

@@ -12,6 +12,28 @@ const ParamSchema& pipelineSchema() {
         .range(1, 100);
     s.real("min_step_fitness", 0.3, "", "registration fitness below which a step is re-captured and re-planned")
         .range(0.0, 1.0);
+    // The camera's check of every push (the arm reports only what it felt).
+    s.real("tip_max_tilt_deg", 10.0, "deg",
+           "a push whose registered motion turns the table normal further than this tipped the object (a push turns "
+           "it about the normal; registration errors stay below a degree)")
+        .range(0.5, 90.0);
+    s.real("tip_max_height_change", 0.004, "m",
+           "... or that moves the top of the segmented object (its 98th height percentile) by more than this; over "
+           "a thousand points it moves far less than one pixel's depth noise while the object only turns")
+        .range(0.001, 0.5);
+    // The camera's check of every support change.
+    s.real("stance_min_fitness", 0.4, "",
+           "the first view after a support change must register to the model with at least this fitness for its "
+           "stance to count as recognised (part of the view is the newly shown side, which the model lacks)")
+        .range(0.0, 1.0);
+    s.real("stance_max_conflict", 0.03, "",
+           "... and at most this share of the model, so placed, may lie in space the camera sees through (a wrong "
+           "stance fits one view as well as the right one, but sticks out where the camera sees the table)")
+        .range(0.0, 1.0);
+    s.real("stance_max_support_gap", 0.003, "m",
+           "... and the model's support face must lie within this of the table (the object rests on it; twice "
+           "inter_loop_table_tolerance, the depth noise of the support face)")
+        .range(0.0, 0.2);
     s.integer("non_neighbour_stride", 3, "", "every n-th frame also gets an edge to the frame two ahead").range(1, 100);
     // Model.
     s.real("model_voxel", 0.002, "m", "voxel of the fused model (model.ply)").range(0.0005, 0.05);

@@ -32,13 +32,23 @@ PointCloud merged(const std::vector<PointCloud>& clouds, std::size_t stride) {
   return all;
 }
 
+/// A CSV field: quoted when it holds a comma, quote or line break.
+std::string csvField(const std::string& text) {
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (const char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c == '\n' ? ' ' : c);
+  return quoted + "\"";
+}
+
 std::vector<double> counted(const std::vector<int>& counts) { return {counts.begin(), counts.end()}; }
 
 }  // namespace
 
 Outputs::Outputs(std::string run_directory) : directory_(std::move(run_directory)) {}
 
-std::vector<std::string> Outputs::appendedFiles() { return {"loops.csv", "tasks.csv", "registration_quality.csv"}; }
+std::vector<std::string> Outputs::appendedFiles() {
+  return {"loops.csv", "tasks.csv", "registration_quality.csv", "verdicts.csv"};
+}
 
 std::string Outputs::path(const std::string& name) const { return (std::filesystem::path(directory_) / name).string(); }
 
@@ -61,13 +71,14 @@ void Outputs::writeLoopRow(const LoopRecord& r) const {
   std::ofstream out = openFor(path("loops.csv"), true);
   if (header)
     out << "loop,frames,pushes,turned_deg,obb_x_mm,obb_y_mm,obb_z_mm,map_x,map_y,map_z,empty,occupied,occluded,ocplane,"
-           "unlabeled,closure_before_deg,closure_after_deg,inter_loop_fitness,chosen_task,theta\n";
+           "unlabeled,closure_before_deg,closure_after_deg,inter_loop_fitness,chosen_task,theta,support_change\n";
   out << r.loop + 1 << ',' << r.frames.size() << ',' << r.pushes << ',' << std::abs(r.turned_deg) << ','
       << r.obb.extents.x() * 1e3 << ',' << r.obb.extents.y() * 1e3 << ',' << r.obb.extents.z() * 1e3 << ','
       << r.map_dims.x() << ',' << r.map_dims.y() << ',' << r.map_dims.z() << ',' << r.counts.empty << ','
       << r.counts.occupied << ',' << r.counts.occluded << ',' << r.counts.ocplane << ',' << r.counts.unlabeled << ','
       << r.closure_before_deg << ',' << r.closure_after_deg << ',' << r.inter_loop_fitness << ','
-      << (r.chosen_task.empty() ? "-" : r.chosen_task) << ',' << r.chosen_theta << '\n';
+      << (r.chosen_task.empty() ? "-" : r.chosen_task) << ',' << r.chosen_theta << ','
+      << csvField(r.support_change.empty() ? "-" : r.support_change) << '\n';
 }
 
 void Outputs::writeTasks(int loop, const std::vector<planning::CandidateEvaluation>& candidates) const {
@@ -75,6 +86,14 @@ void Outputs::writeTasks(int loop, const std::vector<planning::CandidateEvaluati
   std::ofstream out = openFor(path("tasks.csv"), true);
   if (header) planning::writeTasksCsvHeader(out);
   planning::writeTasksCsvRows(out, loop + 1, candidates);
+}
+
+void Outputs::writeVerdict(const ActionVerdict& v) const {
+  const bool header = !hasContent(path("verdicts.csv"));
+  std::ofstream out = openFor(path("verdicts.csv"), true);
+  if (header) out << "loop,action,verdict,fitness,tilt_deg,height_change_mm,yaw_deg,arm,note\n";
+  out << v.loop + 1 << ',' << csvField(v.action) << ',' << csvField(v.verdict) << ',' << v.fitness << ',' << v.tilt_deg
+      << ',' << v.height_change_mm << ',' << v.yaw_deg << ',' << csvField(v.arm) << ',' << csvField(v.note) << '\n';
 }
 
 Outputs::RegistrationQuality Outputs::registrationQuality(const std::vector<PointCloud>& before,

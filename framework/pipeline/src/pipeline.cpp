@@ -17,6 +17,7 @@
 #include "aom/perception/inter_loop.hpp"
 #include "aom/perception/model.hpp"
 #include "aom/pipeline/outputs.hpp"
+#include "action_checks.hpp"
 #include "state_codec.hpp"
 #include "aom/planning/obb.hpp"
 
@@ -157,6 +158,8 @@ class Pipeline::Impl {
         if (stop || !change.success) break;
         prior_T_M_L_ = T_M_last * change.intended_motion_W.inverse();
         ++loop_;
+        current_ = startLoop(loop_, std::move(*after_change_));  // the view that checked the change is its first frame
+        after_change_.reset();
         checkpoint();
       } catch (const Error& error) {
         result_.stop_reason = "stopped in loop " + std::to_string(loop_ + 1) + ": " + error.what();
@@ -180,7 +183,25 @@ class Pipeline::Impl {
       log_.warn("capture " + std::to_string(attempt + 1) + ": " +
                 (c.segmentation.found ? "too few object points" : c.segmentation.reason) + "; capturing again");
     }
-    throw Error("the object is lost: three captures in a row found no object on the table");
+    throw Error("object lost: three captures in a row found no object on the table within the segmenter's reach of where "
+                "it was (it left the table or the workspace)");
+  }
+
+  /// A capture after an action; "object lost" is also the action's verdict.
+  Capture captureAfter(const std::string& action, const ActionResult& arm, int loop,
+                       const std::optional<Eigen::Vector3d>& last_centroid) {
+    try {
+      return capture(last_centroid);
+    } catch (const Error& error) {
+      ActionVerdict verdict;
+      verdict.loop = loop;
+      verdict.action = action;
+      verdict.arm = arm.message;
+      verdict.verdict = "object lost";
+      verdict.note = error.what();
+      outputs_.writeVerdict(verdict);
+      throw;
+    }
   }
 
   FrameRecord frameOf(const Capture& c, int loop, int index) {
@@ -195,10 +216,11 @@ class Pipeline::Impl {
     return f;
   }
 
-  LoopInProgress startLoop(int loop) {
+  LoopInProgress startLoop(int loop) { return startLoop(loop, capture(std::nullopt)); }
+  LoopInProgress startLoop(int loop, Capture first) {
     LoopInProgress progress;
     progress.record.loop = loop;
-    progress.kept = capture(std::nullopt);
+    progress.kept = std::move(first);
     keep(progress.record, frameOf(progress.kept, loop, 0));
     progress.latest = progress.kept;
     return progress;
@@ -229,24 +251,34 @@ class Pipeline::Impl {
         observer_->onAction(action);
       }
       ++record.pushes;
-      Capture current = capture(p.latest.segmentation.centroid_W);
+      Capture current = captureAfter("push " + std::to_string(record.pushes), pushed, loop, p.latest.segmentation.centroid_W);
       const InitialGuess guess =
           p_.features->estimate(p.kept.rgbd, p.kept.segmentation.mask, current.rgbd, current.segmentation.mask);
       const RegistrationResult reg =
           p_.registration->align(current.segmentation.object_W, p.kept.segmentation.object_W, guess.T_previous_current);
       const bool registered = reg.converged && reg.fitness >= s_.min_step_fitness;
-      if (!pushed.success || !registered) {
+      ActionVerdict verdict = checks::judgePush(s_, plan.action, pushed, p.kept.segmentation, current.segmentation, reg,
+                                                registered);
+      verdict.loop = loop;
+      verdict.action = "push " + std::to_string(record.pushes);
+      if (verdict.verdict == "not registered") verdict.note = registrationProblem(reg);
+      outputs_.writeVerdict(verdict);
+      const bool tipped = verdict.verdict == "tipped";
+      if (!pushed.success || !registered || tipped) {
         ++p.failed;
         p.history = {};
-        p.history.last_failure = pushed.success ? "the frame after it did not register" : pushed.message;
+        p.history.last_failure = !pushed.success ? pushed.message : tipped ? verdict.note : "the frame after it did not register";
         const std::string where = "loop " + std::to_string(loop + 1) + ": ";
-        if (!pushed.success && !registered && record.frames.size() >= 3) {
-          log_.warn(where + "push failed (" + pushed.message + ") and the object no longer registers to the last "
-                    "frame: it was disturbed; ending the loop with " + std::to_string(record.frames.size()) + " frames");
+        if ((tipped || (!pushed.success && !registered)) && record.frames.size() >= 3) {
+          log_.warn(where + (tipped ? "the camera sees that the push " + verdict.note
+                                    : "push failed (" + pushed.message + ") and the object no longer registers to the "
+                                      "last frame: it was disturbed") +
+                    "; ending the loop with " + std::to_string(record.frames.size()) + " frames");
           break;
         }
-        log_.warn(where + (pushed.success ? registrationProblem(reg) + "; frame dropped"
-                                          : "push failed (" + pushed.message + ")") +
+        log_.warn(where + (tipped ? "the camera sees that the push " + verdict.note + "; frame dropped"
+                           : pushed.success ? registrationProblem(reg) + "; frame dropped"
+                                            : "push failed (" + pushed.message + ")") +
                   "; planning a new push on what the camera sees now");
         p.latest = std::move(current);
         checkpoint();
@@ -526,18 +558,22 @@ class Pipeline::Impl {
     return map;
   }
 
-  /// Tries the candidates by falling Θ until one support change succeeds.
+  /// Tries the candidates by falling Θ until a support change is done and the
+  /// camera recognises the stance it left the object in.
   ActionResult changeSupport(LoopRecord& record, Result& result) {
     std::vector<std::size_t> order(record.candidates.size());
     std::iota(order.begin(), order.end(), 0);
     std::stable_sort(order.begin(), order.end(),
                      [&](std::size_t a, std::size_t b) { return record.candidates[a].theta > record.candidates[b].theta; });
     ActionResult last;
+    Obb obb = record.obb;                  // where the object stands now, as the camera last saw it
+    Pose3 T_W_M = result.T_W_M;
+    Pose3 moved = Pose3::Identity();       // by attempts that left it on the same side
     for (int attempt = 0; attempt < s_.max_support_change_attempts && attempt < int(order.size()); ++attempt) {
       const planning::CandidateEvaluation& c = record.candidates[order[std::size_t(attempt)]];
       if (c.theta <= 0) break;
       log_.info("support change " + c.factors.task.name() + " (Θ " + fixed(c.theta, 4) + ")");
-      const SupportChangeAction action{c.factors.task, record.obb};
+      const SupportChangeAction action{c.factors.task, obb};
       const auto change_start = Clock::now();
       last = p_.arm->changeSupport(action);
       if (observer_) {
@@ -550,14 +586,48 @@ class Pipeline::Impl {
         done.call_s = seconds(change_start);
         observer_->onAction(done);
       }
-      if (last.success) {
-        log_.info("support change done: " + last.message);
+      if (!last.success) {
+        ActionVerdict verdict;
+        verdict.loop = record.loop;
+        verdict.action = "support change " + c.factors.task.name();
+        verdict.arm = last.message;
+        verdict.verdict = "arm failed";
+        outputs_.writeVerdict(verdict);
+        log_.warn("support change " + c.factors.task.name() + " failed: " + last.message + "; trying the next task");
+        continue;
+      }
+      Capture view = captureAfter("support change " + c.factors.task.name(), last, record.loop, std::nullopt);
+      checks::Stance stance = [&] {
+        const PhaseTimer timer(phases_, "stance_check");
+        return checks::recogniseStance(s_, *p_.registration, model_M_, T_W_M, obb, c.factors.task, last, view.rgbd,
+                                       view.segmentation.object_W);
+      }();
+      stance.verdict.loop = record.loop;
+      outputs_.writeVerdict(stance.verdict);
+      const std::string& verdict = stance.verdict.verdict;
+      if (verdict == "ok" || verdict == "landed on another side") {
+        (verdict == "ok" ? log_.info("support change done: " + last.message + "; the camera sees " + stance.verdict.note)
+                         : log_.warn("support change " + c.factors.task.name() + " done, but the camera sees " +
+                                     stance.verdict.note));
+        // The arm's intended motion stays the prior when ICP from it fitted; else the camera's.
+        if (!stance.as_intended || verdict != "ok") last.intended_motion_W = stance.motion_W;
+        last.intended_motion_W = last.intended_motion_W * moved;
         record.chosen_task = c.factors.task.name();
         record.chosen_theta = c.theta;
-        record.support_change = last.message;
+        record.support_change = last.message + "; camera: " + stance.verdict.note;
+        after_change_ = std::move(view);
         return last;
       }
-      log_.warn("support change " + c.factors.task.name() + " failed: " + last.message + "; trying the next task");
+      last.success = false;
+      last.message = stance.verdict.note;
+      if (verdict == "unrecognised") {
+        log_.warn("support change " + c.factors.task.name() + ": " + last.message + "; no plan from the last model fits");
+        break;
+      }
+      log_.warn("support change " + c.factors.task.name() + ": " + last.message + "; trying the next task where it stands");
+      obb.T_W_B = stance.motion_W * obb.T_W_B;
+      T_W_M = stance.motion_W * T_W_M;
+      moved = stance.motion_W * moved;
     }
     result.stop_reason = "no support change succeeded (last: " + last.message + "); the partial model is kept";
     record.support_change = last.message;
@@ -686,6 +756,7 @@ class Pipeline::Impl {
   int loop_ = 0;                          ///< the loop being recorded, or the next one
   Pose3 prior_T_M_L_ = Pose3::Identity(); ///< expected pose of the next loop's frame in the model
   std::optional<LoopInProgress> current_;
+  std::optional<Capture> after_change_;   ///< the view that checked the last support change: the next loop's first frame
   std::map<std::string, double> phases_;  ///< framework time outside plugin calls, this process (Result::framework_seconds)
   bool stopped_ = false;                  ///< the loops are over; only the final model is left
   Result result_;                         ///< complete, stop_reason, T_W_M, ocplane_fraction

@@ -13,6 +13,11 @@ Settings settingsFrom(const Params& p) {
   s.max_pushes_per_loop = int(p.integer("max_pushes_per_loop"));
   s.max_failed_pushes = int(p.integer("max_failed_pushes"));
   s.min_step_fitness = p.real("min_step_fitness");
+  s.tip_max_tilt_deg = p.real("tip_max_tilt_deg");
+  s.tip_max_height_change = p.real("tip_max_height_change");
+  s.stance_min_fitness = p.real("stance_min_fitness");
+  s.stance_max_conflict = p.real("stance_max_conflict");
+  s.stance_max_support_gap = p.real("stance_max_support_gap");
   s.non_neighbour_stride = int(p.integer("non_neighbour_stride"));
   s.model_voxel = p.real("model_voxel");
   s.model_smoothing_radius = p.real("model_smoothing_radius");

@@ -415,6 +415,7 @@ std::string toJsonLine(const RecordedAction& a) {
     j["obb"] = {{"T_W_B", rowMajor(s.obb.T_W_B)}, {"extents", {s.obb.extents.x(), s.obb.extents.y(), s.obb.extents.z()}}};
   }
   j["success"] = a.result.success;
+  j["outcome"] = kSensedOutcome;
   j["message"] = a.result.message;
   j["duration_s"] = a.result.duration_s;
   j["intended_motion_W"] = rowMajor(a.result.intended_motion_W);
@@ -423,6 +424,21 @@ std::string toJsonLine(const RecordedAction& a) {
 }
 
 namespace {
+
+/// Recordings made before the arms reported only what they sensed (no
+/// "outcome" key) hold verdicts the simulator read from the object's true
+/// state. Those are ignored: the action counts as carried out, and the
+/// pipeline judges it from the recorded frames, as it does a live action.
+void rederiveTruthVerdict(ActionResult& result) {
+  if (result.success) return;
+  for (const char* truth_verdict : {"object left the table", "object fell or tipped"})
+    if (result.message.rfind(truth_verdict, 0) == 0) {
+      result.success = true;
+      result.message = "carried out (the recorded verdict '" + result.message +
+                       "' came from the simulator's truth, in a recording without \"outcome\"; ignored)";
+      return;
+    }
+}
 
 struct JsonReader {
   const json& j;
@@ -525,6 +541,7 @@ std::vector<RecordedAction> readActions(const std::string& path) {
     a.result.duration_s = r.real("duration_s");
     a.result.intended_motion_W = r.pose(r.need("intended_motion_W"), "intended_motion_W");
     a.call_s = j.contains("call_s") ? r.real("call_s") : 0.0;
+    if (!j.contains("outcome")) rederiveTruthVerdict(a.result);
     actions.push_back(std::move(a));
   }
   return actions;

@@ -18,6 +18,8 @@ namespace aom::pipeline {
 
 struct LoopRecord;
 
+struct ActionVerdict;
+
 class Outputs {
  public:
   explicit Outputs(std::string run_directory);
@@ -31,6 +33,7 @@ class Outputs {
   void writeObb(const Obb& obb) const;
   void writeLoopRow(const LoopRecord& loop) const;
   void writeTasks(int loop, const std::vector<planning::CandidateEvaluation>& candidates) const;
+  void writeVerdict(const ActionVerdict& verdict) const;
   /// K = 100 mean distance and neighbours within 3 mm of the merged loop,
   /// before (chained pairwise poses) and after loop optimisation.
   struct RegistrationQuality {

@@ -41,6 +41,11 @@ struct Settings {
   int max_pushes_per_loop = 60;
   int max_failed_pushes = 3;
   double min_step_fitness = 0.3;
+  double tip_max_tilt_deg = 10.0;
+  double tip_max_height_change = 0.004;
+  double stance_min_fitness = 0.4;
+  double stance_max_conflict = 0.03;
+  double stance_max_support_gap = 0.003;
   int non_neighbour_stride = 3;
   double model_voxel = 0.002;
   double model_smoothing_radius = 0.006;
@@ -108,6 +113,21 @@ struct LoopRecord {
   std::string chosen_task;          ///< "" when the run stopped after this loop
   double chosen_theta = 0.0;
   std::string support_change;       ///< what the arm reported
+};
+
+/// The camera's verdict on one arm action, with its evidence (verdicts.csv).
+/// The arm reports only what it sensed; whether the object moved as intended
+/// is judged here, from the frame captured after the action.
+struct ActionVerdict {
+  int loop = 0;
+  std::string action;   ///< "push 7", "support change +Z+Y"
+  std::string arm;      ///< the arm's own report
+  std::string verdict;  ///< ok, arm failed, not registered, tipped, landed on another side, same side down, unrecognised
+  double fitness = -1.0;           ///< registration fitness of the check; -1: none
+  double tilt_deg = -1.0;          ///< how far the table normal turned (pushes); -1: not measured
+  double height_change_mm = 0.0;   ///< top of the segmented object, after minus before (pushes)
+  double yaw_deg = 0.0;            ///< the estimated turn about the table normal (pushes)
+  std::string note;
 };
 
 struct Result {

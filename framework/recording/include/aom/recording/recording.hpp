@@ -111,6 +111,9 @@ struct RecordedAction {
   double call_s = 0.0;  ///< wall time the arm took
 };
 const char* toString(RecordedAction::Type type);
+/// actions.jsonl's "outcome": the result is what the arm itself sensed. Lines
+/// without it (older recordings) have their truth-based failures ignored.
+constexpr const char* kSensedOutcome = "sensed";
 std::string toJsonLine(const RecordedAction& action);
 /// Throws Error "FILE:LINE: problem" for a line that is not a complete action.
 std::vector<RecordedAction> readActions(const std::string& path);

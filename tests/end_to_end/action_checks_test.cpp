@@ -1,0 +1,101 @@
+// The camera's verdicts on the arm's actions, through `aom run`, with the
+// physics doing the damage: mujoco_world's test_disturbance moves the object
+// behind the arm's back while the arm reports its action as done. The arm
+// senses only contact and grip, so every verdict here comes from the camera
+// (verdicts.csv); the figures come from metrics.json, computed against the
+// truth after the run.
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "test_support.hpp"
+
+namespace aom::test {
+namespace {
+namespace fs = std::filesystem;
+
+// The fast variant of the end-to-end test (EndToEnd.TheMilkBoxIsModelledCompletely).
+const std::string kFastRun =
+    "run configs/default.yaml --set features.plugin=orb --set pipeline.map_voxel=0.006 "
+    "--set mesher.plugin=cgal_advancing_front ";
+
+std::string fileText(const fs::path& file) {
+  std::ifstream in(file);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+nlohmann::json metricsOf(const fs::path& run) {
+  nlohmann::json metrics;
+  std::ifstream(run / "metrics.json") >> metrics;
+  return metrics;
+}
+
+/// The verdicts.csv rows whose verdict column is `verdict`.
+std::vector<std::string> rowsWithVerdict(const fs::path& run, const std::string& verdict) {
+  std::vector<std::string> rows;
+  std::istringstream lines(fileText(run / "verdicts.csv"));
+  for (std::string line; std::getline(lines, line);)
+    if (line.find("," + verdict + ",") != std::string::npos) rows.push_back(line);
+  return rows;
+}
+
+TEST(ActionChecks, AnObjectTippedBetweenTwoPushesIsSeenByTheCameraWhileTheArmReportsPushed) {
+  TempFolder folder("tipped");
+  const fs::path out = folder.path() / "run";
+  const CommandResult result = runAom(kFastRun +
+                                      "--set pipeline.max_loops=1 --set world.test_disturbance=tip "
+                                      "--set world.test_disturbance_after=5 --out " + out.string());
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const std::vector<std::string> tipped = rowsWithVerdict(out, "tipped");
+  ASSERT_EQ(tipped.size(), 1u) << fileText(out / "verdicts.csv");
+  EXPECT_EQ(tipped[0].rfind("1,push 5,tipped,", 0), 0u) << tipped[0];
+  EXPECT_NE(tipped[0].find(",pushed,"), std::string::npos) << "the arm reported the push as done: " << tipped[0];
+  EXPECT_EQ(rowsWithVerdict(out, "ok").size(), 4u) << "the four pushes before it were judged sound";
+  EXPECT_NE(fileText(out / "aom.log").find("the camera sees that the push tipped"), std::string::npos);
+}
+
+TEST(ActionChecks, AnObjectPushedOutOfTheWorkspaceIsLostToTheSegmenter) {
+  TempFolder folder("lost");
+  const fs::path out = folder.path() / "run";
+  const CommandResult result = runAom(kFastRun +
+                                      "--set world.test_disturbance=off_table --set world.test_disturbance_after=3 "
+                                      "--out " + out.string());
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const nlohmann::json metrics = metricsOf(out);
+  EXPECT_FALSE(metrics["complete"].get<bool>());
+  EXPECT_NE(metrics["stop_reason"].get<std::string>().find("object lost"), std::string::npos) << metrics["stop_reason"];
+  const std::vector<std::string> lost = rowsWithVerdict(out, "object lost");
+  ASSERT_EQ(lost.size(), 1u) << fileText(out / "verdicts.csv");
+  EXPECT_EQ(lost[0].rfind("1,push 3,", 0), 0u) << lost[0];
+}
+
+// After the arm has put the box on the side it was asked for, the world turns
+// it a quarter turn about the table's y axis: another side is down. The
+// camera finds which, the next loop goes on from there, and the model is
+// still complete.
+TEST(ActionChecks, ASupportChangeThatLandsOnAnotherSideIsRecognisedAndTheModelIsStillComplete) {
+  TempFolder folder("other_side");
+  const fs::path out = folder.path() / "run";
+  const CommandResult result = runAom(kFastRun +
+                                      "--set pipeline.max_loops=3 --set world.test_disturbance=tip "
+                                      "--set world.test_disturbance_axis=y --set world.test_disturbance_on=support_change "
+                                      "--out " + out.string());
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const std::vector<std::string> landed = rowsWithVerdict(out, "landed on another side");
+  ASSERT_EQ(landed.size(), 1u) << fileText(out / "verdicts.csv");
+  EXPECT_NE(landed[0].find("+X is down"), std::string::npos) << "the quarter turn about y puts the box's +X down: "
+                                                             << landed[0];
+  const nlohmann::json metrics = metricsOf(out);
+  std::cout << "loops " << metrics["loops"] << ", complete " << metrics["complete"] << ", completeness at 3 mm "
+            << metrics["completeness_3mm"] << ", F-score " << metrics["fscore_3mm"] << "\n";
+  EXPECT_TRUE(metrics["complete"].get<bool>()) << metrics["stop_reason"];
+  EXPECT_GE(metrics["completeness_3mm"].get<double>(), 0.95);
+  EXPECT_GE(metrics["fscore_3mm"].get<double>(), 0.95);
+}
+
+}  // namespace
+}  // namespace aom::test

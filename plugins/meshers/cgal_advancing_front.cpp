@@ -24,6 +24,29 @@ using Facet = std::array<std::size_t, 3>;
 
 constexpr std::size_t kMinPoints = 4;  // a tetrahedron, the least a 3-D Delaunay triangulation spans
 
+// Only the points that some facet uses become vertices; colours (and, into
+// `normals`, the normals) come with them.
+TriangleMesh compact(const std::vector<Facet>& facets, const std::vector<std::size_t>& kept, const PointCloud& cloud,
+                     std::vector<Eigen::Vector3f>& normals) {
+  TriangleMesh mesh;
+  std::vector<std::int32_t> index(kept.size(), -1);
+  for (const Facet& facet : facets) {
+    std::array<std::int32_t, 3> face{};
+    for (std::size_t k = 0; k < 3; ++k) {
+      std::int32_t& slot = index[facet[k]];
+      if (slot < 0) {
+        slot = std::int32_t(mesh.vertices.size());
+        mesh.vertices.push_back(cloud.xyz[kept[facet[k]]]);
+        if (cloud.hasColors()) mesh.colors.push_back(cloud.rgb[kept[facet[k]]]);
+        if (cloud.hasNormals()) normals.push_back(cloud.normals[kept[facet[k]]]);
+      }
+      face[k] = slot;
+    }
+    mesh.faces.push_back(face);
+  }
+  return mesh;
+}
+
 class CgalAdvancingFront final : public Mesher {
  public:
   static constexpr const char* kSummary = "CGAL advancing-front surface through the points (no normals needed)";
@@ -45,57 +68,38 @@ class CgalAdvancingFront final : public Mesher {
   }
 
   TriangleMesh doReconstruct(const PointCloud& cloud) override {
-    const std::vector<std::size_t> kept = finitePoints(cloud, false);
-    requirePoints(kept.size(), cloud.size(), kMinPoints, context(), "advancing-front reconstruction");
-    std::vector<K::Point_3> points;
-    points.reserve(kept.size());
-    for (const std::size_t i : kept) points.emplace_back(cloud.xyz[i].x(), cloud.xyz[i].y(), cloud.xyz[i].z());
-    std::vector<Facet> facets;
-    seedCgalRandom(context());
-    {
-      const AddressOrderedMemory memory;  // the triangulation's handles in allocation order
-      CGAL::advancing_front_surface_reconstruction(points.begin(), points.end(), std::back_inserter(facets),
-                                                   radius_ratio_bound_, beta_);
-    }
-    if (facets.empty())
-      throw Error(detail::who(context()) + ": no surface found through " + std::to_string(points.size()) +
-                  " points (coplanar or too sparse?); raise radius_ratio_bound or mesh a denser model");
-    std::vector<Eigen::Vector3f> normals;
-    TriangleMesh mesh = compact(facets, kept, cloud, normals);
-    orientOutwards(mesh, normals);
-    canonicalOrder(mesh);
-    return mesh;
+    return advancingFront(cloud, radius_ratio_bound_, beta_, context());
   }
 
  private:
-  // Only the points that some facet uses become vertices; colours (and, into
-  // `normals`, the normals) come with them.
-  static TriangleMesh compact(const std::vector<Facet>& facets, const std::vector<std::size_t>& kept, const PointCloud& cloud,
-                              std::vector<Eigen::Vector3f>& normals) {
-    TriangleMesh mesh;
-    std::vector<std::int32_t> index(kept.size(), -1);
-    for (const Facet& facet : facets) {
-      std::array<std::int32_t, 3> face{};
-      for (std::size_t k = 0; k < 3; ++k) {
-        std::int32_t& slot = index[facet[k]];
-        if (slot < 0) {
-          slot = std::int32_t(mesh.vertices.size());
-          mesh.vertices.push_back(cloud.xyz[kept[facet[k]]]);
-          if (cloud.hasColors()) mesh.colors.push_back(cloud.rgb[kept[facet[k]]]);
-          if (cloud.hasNormals()) normals.push_back(cloud.normals[kept[facet[k]]]);
-        }
-        face[k] = slot;
-      }
-      mesh.faces.push_back(face);
-    }
-    return mesh;
-  }
-
   double radius_ratio_bound_ = 5.0;
   double beta_ = 0.52;
 };
 
 }  // namespace
+
+TriangleMesh advancingFront(const PointCloud& cloud, double radius_ratio_bound, double beta, Context& context) {
+  const std::vector<std::size_t> kept = finitePoints(cloud, false);
+  requirePoints(kept.size(), cloud.size(), kMinPoints, context, "advancing-front reconstruction");
+  std::vector<K::Point_3> points;
+  points.reserve(kept.size());
+  for (const std::size_t i : kept) points.emplace_back(cloud.xyz[i].x(), cloud.xyz[i].y(), cloud.xyz[i].z());
+  std::vector<Facet> facets;
+  seedCgalRandom(context);
+  {
+    const AddressOrderedMemory memory;  // the triangulation's handles in allocation order
+    CGAL::advancing_front_surface_reconstruction(points.begin(), points.end(), std::back_inserter(facets),
+                                                 radius_ratio_bound, beta);
+  }
+  if (facets.empty())
+    throw Error(detail::who(context) + ": no surface found through " + std::to_string(points.size()) +
+                " points (coplanar or too sparse?); raise radius_ratio_bound or mesh a denser model");
+  std::vector<Eigen::Vector3f> normals;
+  TriangleMesh mesh = compact(facets, kept, cloud, normals);
+  orientOutwards(mesh, normals);
+  canonicalOrder(mesh);
+  return mesh;
+}
 
 AOM_PLUGIN(mesher, CgalAdvancingFront, "cgal_advancing_front")
 

@@ -11,8 +11,17 @@
 // removed: the mesh is then open there rather than wrong. A cloud covering
 // the object stays closed (its vertices lie within a spacing of the points);
 // trim_distance 0 always keeps the closed surface.
+//
+// The surface mesher runs within a budget derived from the cloud (and
+// max_seconds): on a partial, open model the level set can wander far from
+// the points, and CGAL's make_surface_mesh has no way to be stopped (the
+// regression model regressions/partial_open_model.ply ran for over six
+// minutes in 2.5 GB). Over budget, the mesh comes from advancing front
+// through the points instead (or, with fallback none, the run keeps the model
+// without a mesh), and the log says why.
 #include "address_ordered_memory.hpp"  // before CGAL: it sets CGAL_ALLOCATOR
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <future>
 #include <unordered_map>
@@ -58,6 +67,45 @@ struct Settings {
   bool use_input_normals = true;
   double trim_distance = 0.01;
   double input_cell = 0.003;
+  double max_seconds = 60.0;
+  double max_vertices_per_point = 4.0;
+  bool fallback = true;
+};
+
+/// The surface mesher ran out of its budget.
+struct OverBudget {
+  std::string why;
+};
+
+/// The surface mesher's budget, checked from the implicit function it
+/// queries (the only code of ours it calls): a throw unwinds the mesher's
+/// locals, and the fallback takes over. The vertex bound decides on its own
+/// (deterministic); the clock is the safety net.
+class MeshBudget {
+ public:
+  MeshBudget(double seconds, std::size_t max_vertices, const Tr& triangulation)
+      : deadline_(std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                          std::chrono::duration<double>(seconds))),
+        seconds_(seconds),
+        max_vertices_(max_vertices),
+        triangulation_(triangulation) {}
+
+  void check() const {
+    if (++calls_ % 256 != 0) return;
+    if (triangulation_.number_of_vertices() > max_vertices_)
+      throw OverBudget{"the surface mesher's triangulation passed " + std::to_string(max_vertices_) +
+                       " vertices (max_vertices_per_point times the points): the level set wanders far from them"};
+    if (std::chrono::steady_clock::now() > deadline_)
+      throw OverBudget{"the surface mesher ran past max_seconds " + std::to_string(seconds_) + " s with " +
+                       std::to_string(triangulation_.number_of_vertices()) + " vertices"};
+  }
+
+ private:
+  std::chrono::steady_clock::time_point deadline_;
+  double seconds_;
+  std::size_t max_vertices_;
+  const Tr& triangulation_;
+  mutable std::uint64_t calls_ = 0;
 };
 
 class CgalPoisson final : public Mesher {
@@ -89,6 +137,15 @@ class CgalPoisson final : public Mesher {
            "keep one point per cell of this size before reconstructing (CGAL grid_simplify_point_set); the "
            "output's resolution still follows the whole cloud's spacing; 0 keeps all")
         .range(0.0, 0.05);
+    s.real("max_seconds", 60.0, "s", "longest time the surface mesher may take before the fallback meshes instead")
+        .range(1.0, 86400.0);
+    s.real("max_vertices_per_point", 4.0, "",
+           "the surface mesher may put at most this many vertices per input point into its triangulation; a "
+           "surface at the points' spacing needs about one, a level set wandering off the points many more")
+        .range(0.001, 1000.0);
+    s.choice("fallback", "advancing_front", {"advancing_front", "none"},
+             "what meshes the model when Poisson gives no sound surface within its budget (none: the run keeps "
+             "the model without a mesh)");
     return s;
   }
 
@@ -96,10 +153,26 @@ class CgalPoisson final : public Mesher {
   void onConfigure(const Params& params, Context&) override {
     settings_ = {params.real("spacing_factor"), params.real("sm_angle"),           params.real("sm_radius"),
                  params.real("sm_distance"),    int(params.integer("normal_neighbours")), params.flag("use_input_normals"),
-                 params.real("trim_distance"),  params.real("input_cell")};
+                 params.real("trim_distance"),  params.real("input_cell"),
+                 params.real("max_seconds"),    params.real("max_vertices_per_point"),
+                 params.text("fallback") == "advancing_front"};
   }
 
   TriangleMesh doReconstruct(const PointCloud& cloud) override {
+    try {
+      return reconstruct(cloud);
+    } catch (const OverBudget& over) {
+      if (!settings_.fallback)
+        throw Error(detail::who(context()) + ": no sound Poisson surface within its budget (" + over.why +
+                    "); the model is kept without a mesh (fallback none; advancing_front would mesh it)");
+      log().warn("cgal_poisson: no sound Poisson surface within its budget (" + over.why +
+                 "); meshing with advancing front through the points instead (open where the model is)");
+      return advancingFront(cloud, 5.0, 0.52, context());
+    }
+  }
+
+ private:
+  TriangleMesh reconstruct(const PointCloud& cloud) {
     seedCgalRandom(context());
     const std::vector<PointNormal> points = orientedPoints(cloud);
     // The spacing of the whole cloud sets the output's resolution, so that
@@ -113,14 +186,14 @@ class CgalPoisson final : public Mesher {
     });
     Mesh mesh;
     if (settings_.input_cell > 0.0) {
-      mesh = poisson(thinned(points), spacing_found);
+      mesh = poisson(thinned(points), spacing_found, points.size());
       // Seen on a one-loop mustard bottle model (open bottom): 13.9 k thinned
       // points gave no level set where all 22.8 k did.
       if (mesh.number_of_faces() == 0)
         log().debug("cgal_poisson: no surface from the points thinned to input_cell cells; using all " +
                     std::to_string(points.size()) + " points");
     }
-    if (mesh.number_of_faces() == 0) mesh = poisson(points, spacing_found);
+    if (mesh.number_of_faces() == 0) mesh = poisson(points, spacing_found, points.size());
     const double spacing = spacing_found.get();
     if (mesh.number_of_faces() == 0)
       throw Error(detail::who(context()) + ": the Poisson level set has no surface inside the bounds (" +
@@ -138,7 +211,6 @@ class CgalPoisson final : public Mesher {
     return out;
   }
 
- private:
   std::vector<PointNormal> orientedPoints(const PointCloud& cloud) const {
     const bool given = cloud.hasNormals() && settings_.use_input_normals;
     const std::vector<std::size_t> kept = finitePoints(cloud, given);
@@ -187,7 +259,9 @@ class CgalPoisson final : public Mesher {
   }
 
   // CGAL's poisson_surface_reconstruction_delaunay, with Manifold_tag so that the result is closed.
-  Mesh poisson(const std::vector<PointNormal>& points, const std::shared_future<double>& spacing_found) const {
+  /// `cloud_points`: the whole cloud's, whose spacing sets the output's resolution (and so the vertex budget).
+  Mesh poisson(const std::vector<PointNormal>& points, const std::shared_future<double>& spacing_found,
+               std::size_t cloud_points) const {
     // First, so that it outlives every CGAL object below; the returned
     // Surface_mesh keeps its data in std::vectors, outside it.
     const AddressOrderedMemory memory;
@@ -199,10 +273,16 @@ class CgalPoisson final : public Mesher {
     const double radius = 5.0 * std::sqrt(bounds.squared_radius());
     const double spacing = spacing_found.get();
     const double dichotomy = settings_.sm_distance * spacing / 1000.0;
-    const Surface surface(function, K::Sphere_3(function.get_inner_point(), radius * radius), dichotomy / radius);
+    Tr triangulation;
+    const MeshBudget budget(settings_.max_seconds,
+                            std::size_t(settings_.max_vertices_per_point * double(cloud_points)), triangulation);
+    const auto budgeted = [&function, &budget](const K::Point_3& p) {
+      budget.check();
+      return function(p);
+    };
+    const Surface surface(budgeted, K::Sphere_3(function.get_inner_point(), radius * radius), dichotomy / radius);
     const CGAL::Surface_mesh_default_criteria_3<Tr> criteria(settings_.sm_angle, settings_.sm_radius * spacing,
                                                              settings_.sm_distance * spacing);
-    Tr triangulation;
     C2t3 complex(triangulation);
     CGAL::make_surface_mesh(complex, surface, criteria, CGAL::Manifold_tag());
     return surfaceFacets(complex);  // empty when the level set has no surface inside the bounds

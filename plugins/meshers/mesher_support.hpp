@@ -50,6 +50,11 @@ void orientOutwards(TriangleMesh& mesh, const std::vector<Eigen::Vector3f>& vert
 /// which change from run to run; this makes equal meshes equal vectors.
 void canonicalOrder(TriangleMesh& mesh);
 
+/// CGAL's advancing-front surface through the cloud's finite points
+/// (cgal_advancing_front, and cgal_poisson's fallback): vertices are input
+/// points, faces wound outwards, canonical order.
+TriangleMesh advancingFront(const PointCloud& cloud, double radius_ratio_bound, double beta, Context& context);
+
 /// Number of undirected edges not shared by exactly two faces (0: closed).
 std::size_t openEdges(const TriangleMesh& mesh);
 

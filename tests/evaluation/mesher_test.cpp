@@ -3,8 +3,11 @@
 // box, sampled with normals. Poisson must be closed (every edge in exactly
 // two faces), lie on the true surface (mean vertex distance < 1 mm) and
 // enclose the true volume within 3 %.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <iostream>
 #include <map>
 
@@ -131,6 +134,43 @@ TEST(CgalPoisson, EstimatesNormalsWhenTheCloudHasNone) {
   EXPECT_LT(meanSphereDistanceMm(mesh), 1.0);
   const double truth = 4.0 / 3.0 * M_PI * std::pow(double(kRadius), 3);
   EXPECT_NEAR(volume(mesh) / truth, 1.0, 0.03);
+}
+
+// A model.ply of a first loop that kept 4 frames of an unseen object:
+// partial and open. CGAL's surface mesher ran for over six minutes on it (2.5
+// GB) before the budget; now it ends with a mesh through the points.
+TEST(CgalPoisson, ThePartialOpenRegressionModelEndsWithAMeshNearItsPoints) {
+  const char* shared = std::getenv("AOM_SHARED_DATA");
+  const std::string path = std::string(shared ? shared : AOM_SOURCE_DIR "/../shared/data") + "/regressions/partial_open_model.ply";
+  if (!std::ifstream(path)) GTEST_SKIP() << "../shared/data absent (" << path << "): set AOM_SHARED_DATA to run this test";
+  const PointCloud model = evaluation::readPlyCloud(path);
+  const TriangleMesh mesh = reconstruct("cgal_poisson", model);
+  ASSERT_GT(mesh.faces.size(), 100u);
+  std::size_t far = 0;
+  for (const auto& v : mesh.vertices) {
+    float nearest = INFINITY;
+    for (const auto& p : model.xyz) nearest = std::min(nearest, (p - v).squaredNorm());
+    far += std::sqrt(nearest) > 0.01f;
+  }
+  EXPECT_EQ(far, 0u) << "vertices farther than 1 cm from every point (trim_distance) are invented surface";
+}
+
+// Over its budget (here a vertex bound no surface meets), Poisson falls back
+// to advancing front, whose vertices are the input points, or says so.
+TEST(CgalPoisson, OverItsBudgetItFallsBackToAdvancingFrontOrSaysWhy) {
+  const PointCloud sphere = spherePoints(kRadius, 3000);
+  const TriangleMesh mesh = reconstruct("cgal_poisson", sphere, ", max_vertices_per_point: 0.01");
+  ASSERT_FALSE(mesh.faces.empty());
+  for (const auto& v : mesh.vertices)
+    EXPECT_TRUE(std::any_of(sphere.xyz.begin(), sphere.xyz.end(), [&](const Eigen::Vector3f& p) { return p == v; }))
+        << "an advancing-front vertex is an input point";
+  try {
+    reconstruct("cgal_poisson", sphere, ", max_vertices_per_point: 0.01, fallback: none");
+    FAIL() << "fallback none gives no mesh";
+  } catch (const Error& error) {
+    EXPECT_NE(std::string(error.what()).find("max_vertices_per_point"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("without a mesh"), std::string::npos) << error.what();
+  }
 }
 
 TEST(CgalAdvancingFront, SphereThroughItsOwnPointsWithColours) {

@@ -108,7 +108,8 @@ class SimArm final : public Arm, private MotionCostModel {
       if (report.unstable) return failure("physics unstable during '" + std::string(w.name) + "'");
       trace(w.name, report);
       if (&w == &plan.front()) {
-        if (std::string problem = descentProblem({report.touched_object, false}, w.name, safe_height_); !problem.empty())
+        if (std::string problem = descentProblem({report.touched_object, false}, w.name, w.T_W_G.translation().z());
+            !problem.empty())
           return failure(problem);
       } else {
         during_push.contact |= report.touched_object;

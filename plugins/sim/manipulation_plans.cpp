@@ -39,7 +39,10 @@ std::vector<Waypoint> pushWaypoints(const PushAction& a, double tilt, const Plan
   const Eigen::Vector3d pre = tool - dir * s.clearance;
   const Eigen::Vector3d end = pre + dir * (s.clearance + a.distance);
   const Eigen::Vector3d back = end - dir * s.clearance;
-  const Eigen::Vector3d up(0, 0, s.safe_height);
+  // The free-space moves pass above the top the camera saw: from the park
+  // pose down to 'above the push' a gripper at the configured safe_height
+  // (0.2 m) swept through a 262 mm spray bottle and knocked it over.
+  const Eigen::Vector3d up(0, 0, std::max(s.safe_height, a.object_top + kTopClearance));
   return {{"above the push", makePose(R, Eigen::Vector3d(pre.x(), pre.y(), 0) + up)},
           {"before contact", makePose(R, pre)},
           {"push", makePose(R, end), s.slow_scale},

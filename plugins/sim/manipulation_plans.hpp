@@ -38,6 +38,9 @@ struct GraspPlan {
   std::string problem;               ///< why no plan exists
 };
 
+/// Free-space moves of a push pass this far above the object's top.
+constexpr double kTopClearance = 0.05;
+
 /// The support side is released this far above the table.
 constexpr double kPlaceGap = 0.004;
 

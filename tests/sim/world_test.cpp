@@ -368,6 +368,14 @@ TEST(SimArm, ATallObjectIsKnockedOverBelowTheSafeHeightAndTheFailureSaysSo) {
     EXPECT_NE(result.message.find("on its way down to 'above the push'"), std::string::npos) << result.message;
     EXPECT_NE(result.message.find("safe_height"), std::string::npos) << result.message;
   }
+  {  // The pipeline tells the arm the top the camera saw: the free-space moves pass above it.
+    SimHost sim(world + kArm);
+    PushAction push = sprayBottlePush(sim.truth());
+    push.object_top = 0.262;
+    const ActionResult result = sim.arm().push(push);
+    ASSERT_TRUE(result.success) << result.message;
+    EXPECT_LT(aom::test::tiltOf(sim.truth().objectPose()), 2.0 * M_PI / 180);
+  }
   SimHost sim(world + "arm: {plugin: sim_arm, safe_height: 0.32}\n");
   const Pose3 before = sim.truth().objectPose();
   const ActionResult result = sim.arm().push(sprayBottlePush(sim.truth()));

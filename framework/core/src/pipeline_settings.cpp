@@ -26,14 +26,18 @@ const ParamSchema& pipelineSchema() {
            "the first view after a support change must register to the model with at least this fitness for its "
            "stance to count as recognised (part of the view is the newly shown side, which the model lacks)")
         .range(0.0, 1.0);
-    s.real("stance_max_conflict", 0.03, "",
-           "... and at most this share of the model, so placed, may lie in space the camera sees through (a wrong "
-           "stance fits one view as well as the right one, but sticks out where the camera sees the table)")
+    s.real("stance_confirm_conflict", 0.02, "",
+           "... and is confirmed outright when the model, so placed on the table, puts at most this share of its "
+           "points where the camera sees through (a point more than 1 cm in front of the measured depth); else the "
+           "global registration's best fit is weighed against it")
         .range(0.0, 1.0);
-    s.real("stance_max_support_gap", 0.003, "m",
-           "... and the model's support face must lie within this of the table (the object rests on it; twice "
-           "inter_loop_table_tolerance, the depth noise of the support face)")
-        .range(0.0, 0.2);
+    s.real("stance_max_conflict", 0.15, "",
+           "no stance counts that puts more than this share of the model where the camera sees through")
+        .range(0.0, 1.0);
+    s.real("stance_max_height_error", 0.005, "m",
+           "... or whose model top, so placed, stands further than this from the top of the view (a box's sides "
+           "of 119 and 128 mm fit one view nearly equally well; their heights do not)")
+        .range(0.0, 0.5);
     s.integer("non_neighbour_stride", 3, "", "every n-th frame also gets an edge to the frame two ahead").range(1, 100);
     // Model.
     s.real("model_voxel", 0.002, "m", "voxel of the fused model (model.ply)").range(0.0005, 0.05);

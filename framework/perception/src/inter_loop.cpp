@@ -118,11 +118,8 @@ std::vector<Pose3> withSymmetricTwins(const std::vector<Pose3>& candidates, cons
 InterLoopResult registerLoop(const PointCloud& loop_model, const PointCloud& model, const Pose3& prior, Registration& icp,
                              const InterLoopOptions& options) {
   InterLoopResult result;
-  const auto admissible = [&](const RegistrationResult& r) {
-    return !options.admissible || options.admissible(r.T_target_source);
-  };
   result.registration = icp.align(loop_model, model, prior);
-  if (result.registration.fitness >= options.min_fitness && admissible(result.registration)) {
+  if (result.registration.fitness >= options.min_fitness) {
     result.succeeded = true;
     return result;
   }
@@ -134,7 +131,7 @@ InterLoopResult registerLoop(const PointCloud& loop_model, const PointCloud& mod
   for (const Pose3& candidate : withSymmetricTwins(globalCandidates(loop_model, model, options), model)) {
     const RegistrationResult refined = icp.align(loop_model, model, candidate);
     const double angle = Eigen::AngleAxisd(refined.T_target_source.linear() * prior.linear().transpose()).angle();
-    const bool fits = refined.fitness >= options.min_fitness && admissible(refined);
+    const bool fits = refined.fitness >= options.min_fitness;
     if ((fits && angle < best_angle) || (!result.succeeded && refined.fitness > result.registration.fitness)) {
       result.registration = refined;
       result.succeeded = fits;

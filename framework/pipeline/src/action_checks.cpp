@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "aom/perception/inter_loop.hpp"
+#include "aom/perception/model.hpp"
 
 namespace aom::pipeline::checks {
 namespace {
@@ -29,6 +30,16 @@ double tiltDeg(const Pose3& motion) {
 }
 
 }  // namespace
+
+double highestPoint(const PointCloud& cloud) {
+  if (cloud.empty()) return 0.0;
+  std::vector<float> z;
+  z.reserve(cloud.size());
+  for (const auto& p : cloud.xyz) z.push_back(p.z());
+  const std::size_t k = std::min(z.size() - 1, std::size_t(0.998 * double(z.size())));
+  std::nth_element(z.begin(), z.begin() + std::ptrdiff_t(k), z.end());
+  return z[k];
+}
 
 double topHeight(const PointCloud& object_W) {
   if (object_W.empty()) return 0.0;
@@ -107,40 +118,85 @@ double freeSpaceConflict(const PointCloud& model_M, const Pose3& T_W_M, const Rg
   return seen == 0 ? 1.0 : double(conflicts) / double(seen);
 }
 
+namespace {
+
+/// One explanation of the first view after a support change.
+struct StancePose {
+  Pose3 T_M_L = Pose3::Identity();  ///< the model in the new loop's frame (the table frame now), on the table
+  double fitness = 0.0, conflict = 1.0, gap = 0.0;
+  double height_error = 0.0;  ///< the model's top so placed minus the view's top
+  ObbSide down = ObbSide::NegZ;
+  bool admissible(const Settings& s) const {
+    return fitness >= s.stance_min_fitness && conflict <= s.stance_max_conflict &&
+           std::abs(height_error) <= s.stance_max_height_error;
+  }
+};
+
+}  // namespace
+
 Stance recogniseStance(const Settings& s, Registration& registration, const PointCloud& model_M, const Pose3& T_W_M_before,
                        const Obb& obb_before, const SupportTask& task, const ActionResult& arm, const RgbdFrame& frame,
                        const PointCloud& view_W) {
+  // The registered pose as it is: putting it onto the table by the model's
+  // lowest points (as the inter-loop step does with a whole loop) moved a
+  // flipped one-loop can model 4-7 mm too low (its recessed lid).
+  const double view_top = highestPoint(view_W);
+  const auto explain = [&](const RegistrationResult& r) {
+    StancePose pose;
+    pose.gap = perception::supportHeightAboveTable(model_M, r.T_target_source);
+    pose.T_M_L = r.T_target_source;
+    pose.fitness = r.fitness;
+    pose.conflict = freeSpaceConflict(model_M, pose.T_M_L.inverse(), frame);
+    pose.height_error = highestPoint(perception::transformed(model_M, pose.T_M_L.inverse())) - view_top;
+    pose.down = sideDown(obb_before, pose.T_M_L.inverse() * T_W_M_before.inverse());
+    return pose;
+  };
+  // The view's points are in the table frame now, which is the new loop's frame L.
+  const Pose3 prior_T_M_L = (arm.intended_motion_W * T_W_M_before).inverse();
+  const StancePose intended = explain(registration.align(view_W, model_M, prior_T_M_L));
+  StancePose chosen = intended;
+  bool took_global = false;
+  std::string weighed;
+  if (!(intended.admissible(s) && intended.conflict <= s.stance_confirm_conflict)) {
+    // Not confirmed outright: a single view fits a wrong stance nearly as
+    // well as the right one (the milk box on +Z instead of +X: fitness 0.48,
+    // 5.5 % seen through, its top 9 mm low; the right one, found globally,
+    // 0.89, 3.6 %). Neither fitness nor that share tells them apart in
+    // general: a can's upside-down twin explains its new bottom with the old
+    // top (fitness 0.99 against 0.72 for the truth). So the global
+    // registration's best fit takes over only when the intended pose is not
+    // admissible; a symmetric object's twins are, and the arm's motion decides.
+    perception::InterLoopOptions options;
+    options.min_fitness = 2.0;  // never "fits": the global step runs and returns its best fitness
+    const StancePose global = explain(perception::registerLoop(view_W, model_M, prior_T_M_L, registration, options).registration);
+    took_global = global.admissible(s) && !intended.admissible(s);
+    if (took_global) chosen = global;
+    const StancePose& other = took_global ? intended : global;
+    weighed = std::string("; against ") + (took_global ? "ICP from the intended motion" : "the global registration") + ": " +
+              toString(other.down) + " down, fitness " + fixed(other.fitness, 2) + ", " + fixed(100 * other.conflict, 1) +
+              " % seen through, top " + fixed(other.height_error * 1e3, 1) + " mm off";
+  }
   Stance stance;
   ActionVerdict& v = stance.verdict;
   v.action = "support change " + task.name();
   v.arm = arm.message;
-  // The view's points are in the table frame now, which is the new loop's frame L.
-  const Pose3 prior_T_M_L = (arm.intended_motion_W * T_W_M_before).inverse();
-  perception::InterLoopOptions options;
-  options.min_fitness = s.stance_min_fitness;
-  options.admissible = [&](const Pose3& T_M_L) {
-    return std::abs(perception::supportHeightAboveTable(model_M, T_M_L)) <= s.stance_max_support_gap &&
-           freeSpaceConflict(model_M, T_M_L.inverse(), frame) <= s.stance_max_conflict;
-  };
-  const perception::InterLoopResult r = perception::registerLoop(view_W, model_M, prior_T_M_L, registration, options);
-  v.fitness = r.registration.fitness;
-  stance.recognised = r.succeeded;
-  stance.as_intended = stance.recognised && !r.used_global;
-  stance.motion_W = r.registration.T_target_source.inverse() * T_W_M_before.inverse();
-  stance.down = sideDown(obb_before, stance.motion_W);
-  const Pose3& T_M_L = r.registration.T_target_source;
-  const std::string how = std::string(r.used_global ? "global registration" : "ICP from the intended motion") +
-                          ", fitness " + fixed(v.fitness, 2) + ", " +
-                          fixed(100 * freeSpaceConflict(model_M, T_M_L.inverse(), frame), 1) +
-                          " % of the model where the camera sees through, support face " +
-                          fixed(perception::supportHeightAboveTable(model_M, T_M_L) * 1e3, 1) + " mm off the table";
+  v.fitness = chosen.fitness;
+  stance.recognised = chosen.admissible(s);
+  stance.as_intended = stance.recognised && !took_global;
+  stance.motion_W = chosen.T_M_L.inverse() * T_W_M_before.inverse();
+  stance.down = chosen.down;
+  const std::string how = std::string(took_global ? "global registration" : "ICP from the intended motion") +
+                          ", fitness " + fixed(chosen.fitness, 2) + ", " + fixed(100 * chosen.conflict, 1) +
+                          " % of the model where the camera sees through, its top " + fixed(chosen.height_error * 1e3, 1) +
+                          " mm off the view's, its support face " + fixed(chosen.gap * 1e3, 1) + " mm off the table" +
+                          weighed;
   if (!stance.recognised) {
     v.verdict = "unrecognised";
     v.note = "the camera does not recognise the stance after the change (best: " + how +
              "; needs fitness >= pipeline.stance_min_fitness " + fixed(s.stance_min_fitness, 2) +
              ", at most pipeline.stance_max_conflict " + fixed(100 * s.stance_max_conflict, 0) +
-             " % seen through and the support face within pipeline.stance_max_support_gap " +
-             fixed(s.stance_max_support_gap * 1e3, 0) + " mm of the table)";
+             " % seen through and the top within pipeline.stance_max_height_error " +
+             fixed(s.stance_max_height_error * 1e3, 0) + " mm of the view's)";
   } else if (stance.down == sideDown(obb_before, Pose3::Identity())) {
     v.verdict = "same side down";
     v.note = std::string("the object still stands on ") + toString(stance.down) + " (" + how + ")";

@@ -17,6 +17,9 @@ namespace aom::pipeline::checks {
 /// robust to the few depth-edge points that stand above it.
 double topHeight(const PointCloud& object_W);
 
+/// The highest of the points bar the top 0.2 % (stray depth-edge points).
+double highestPoint(const PointCloud& cloud);
+
 /// After a push: the arm's report, then the change of the object's top (the
 /// height check needs no registration), then the registered motion's tilt of
 /// the table normal. `registered`: the step's registration is trusted.

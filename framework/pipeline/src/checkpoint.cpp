@@ -51,8 +51,10 @@ void get(StateReader& in, Segmentation& s) {
   in.get(s.centroid_W);
 }
 
-void put(StateWriter& out, const PushAction& a) { out.put(a.contact_W), out.put(a.direction_W), out.put(a.distance); }
-void get(StateReader& in, PushAction& a) { in.get(a.contact_W), in.get(a.direction_W), in.get(a.distance); }
+void put(StateWriter& out, const PushAction& a) {
+  out.put(a.contact_W), out.put(a.direction_W), out.put(a.distance), out.put(a.object_top);
+}
+void get(StateReader& in, PushAction& a) { in.get(a.contact_W), in.get(a.direction_W), in.get(a.distance), in.get(a.object_top); }
 
 void put(StateWriter& out, const PushHistory& h) {
   out.put(h.previous.has_value());

@@ -204,6 +204,18 @@ class Pipeline::Impl {
     }
   }
 
+  /// The highest segmented point: what the arm's free-space moves must clear.
+  /// An object taller than the arm's safe height was knocked over on the way
+  /// down to a push (a 262 mm spray bottle under a 0.2 m safe_height).
+  double objectTop(const PointCloud& object_W, int loop, bool report) const {
+    double top = 0.0;
+    for (const auto& p : object_W.xyz) top = std::max(top, double(p.z()));
+    if (report)
+      log_.info("loop " + std::to_string(loop + 1) + ": the object's top stands " + fixed(top * 1e3, 0) +
+                " mm above the table (segmented view); pushes ask the arm to pass above it");
+    return top;
+  }
+
   FrameRecord frameOf(const Capture& c, int loop, int index) {
     const PhaseTimer timer(phases_, "frame");
     FrameRecord f;
@@ -237,7 +249,8 @@ class Pipeline::Impl {
            p.failed < s_.max_failed_pushes) {
       p.history.loop = loop;
       p.history.step = record.pushes;
-      const PushPlan plan = p_.push_planner->plan(p.latest.rgbd, p.latest.segmentation.object_W, p.history);
+      PushPlan plan = p_.push_planner->plan(p.latest.rgbd, p.latest.segmentation.object_W, p.history);
+      plan.action.object_top = objectTop(p.latest.segmentation.object_W, loop, record.pushes == 0);
       const auto push_start = Clock::now();
       const ActionResult pushed = p_.arm->push(plan.action);
       if (observer_) {

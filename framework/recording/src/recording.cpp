@@ -407,6 +407,7 @@ std::string toJsonLine(const RecordedAction& a) {
     j["contact_W"] = {p.contact_W.x(), p.contact_W.y(), p.contact_W.z()};
     j["direction_W"] = {p.direction_W.x(), p.direction_W.y(), p.direction_W.z()};
     j["distance"] = p.distance;
+    j["object_top"] = p.object_top;
   } else {
     const auto& s = a.support_change;
     j["task"] = s.task.name();
@@ -517,6 +518,7 @@ std::vector<RecordedAction> readActions(const std::string& path) {
       a.push.contact_W = r.vector3("contact_W");
       a.push.direction_W = r.vector3("direction_W");
       a.push.distance = r.real("distance");
+      a.push.object_top = j.contains("object_top") ? r.real("object_top") : 0.0;  // recordings before it: not known
     } else {
       const auto side = [&](const char* key) {
         const json& v = r.need(key);

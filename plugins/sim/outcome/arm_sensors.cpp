@@ -4,13 +4,14 @@
 
 namespace aom::sim {
 
-std::string descentProblem(const FeltMotion& descent, const std::string& waypoint, double safe_height) {
+std::string descentProblem(const FeltMotion& descent, const std::string& waypoint, double height) {
   if (!descent.contact) return "";
   // A tall bottle was knocked over on this free-space move (tilted 56 deg before
   // the push began), which, unnoticed, looked like a push that tipped it.
   std::ostringstream why;
-  why << "the gripper hit the object on its way down to '" << waypoint << "' at " << safe_height
-      << " m above the table (safe_height): set the arm's safe_height above the object's top";
+  why << "the gripper hit the object on its way down to '" << waypoint << "' at " << height
+      << " m above the table (the larger of safe_height and the object's top as the camera saw it plus "
+         "clearance): set the arm's safe_height above the object's top";
   return why.str();
 }
 

@@ -31,7 +31,7 @@ constexpr double kEmptyGraspOpening = 0.005;
 constexpr double kMinHeldLoad = 0.2;
 
 /// "" or why the free-space move down to the push failed: something was hit on the way.
-std::string descentProblem(const FeltMotion& descent, const std::string& waypoint, double safe_height);
+std::string descentProblem(const FeltMotion& descent, const std::string& waypoint, double height);
 /// "" or "no contact": the push never felt the object.
 std::string pushProblem(bool felt_contact_during_push, const std::string& mover);
 /// "" or why the closed fingers hold nothing.

@@ -141,6 +141,9 @@ struct PushAction {
   Eigen::Vector3d contact_W = Eigen::Vector3d::Zero();    ///< contact point on the object
   Eigen::Vector3d direction_W = Eigen::Vector3d::UnitX();  ///< unit, parallel to the table
   double distance = 0.02;                                  ///< metres travelled after contact
+  /// The highest point of the object the camera saw, m above the table (0:
+  /// not known): the arm's free-space moves to and from the push pass above it.
+  double object_top = 0.0;
 };
 
 /// Turn the object over so that another side faces the table.

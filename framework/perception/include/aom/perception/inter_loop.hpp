@@ -2,8 +2,6 @@
 // Registering one rotation loop's partial model to the model so far: ICP from
 // the motion the arm was asked for; when ICP's fitness stays low, a global
 // registration (PCL FPFH + SampleConsensusPrerejective) refined by ICP.
-#include <functional>
-
 #include <aom/registration.hpp>
 
 namespace aom::perception {
@@ -17,10 +15,6 @@ struct InterLoopOptions {
   int global_attempts = 4;          ///< global candidates, refined and compared with the prior
   double inlier_distance = 0.006;  ///< metres
   unsigned seed = 1;
-  /// When set, a pose T_model_loop it refuses counts as no fit (the stance
-  /// check: a model floating above the table or filling space the camera sees
-  /// through fits a single view as well as the truth does).
-  std::function<bool(const Pose3&)> admissible;
 };
 
 struct InterLoopResult {

@@ -84,10 +84,12 @@ TEST_P(ExampleSweep, IsValidWithEveryCellsConfig) {
 INSTANTIATE_TEST_SUITE_P(ConfigsSweeps, ExampleSweep, ::testing::ValuesIn(yamlFiles("configs/sweeps")),
                          [](const auto& info) { return fs::path(info.param).stem().string(); });
 
-TEST(SweepFile, TheExamplesAreTheFourOfTheIssueAndTheReplayOne) {
+// The example sweeps, the replay one, and the two whose figures the README quotes.
+TEST(SweepFile, TheExamplesAreTheFourOfTheIssueTheReplayOneAndTheMeasuredOnes) {
   EXPECT_EQ(yamlFiles("configs/sweeps"),
-            (std::vector<std::string>{"asift_vs_orb.yaml", "loop_optimizers.yaml", "registration.yaml",
-                                      "replay_registration.yaml", "stability_checks.yaml"}));
+            (std::vector<std::string>{"asift_vs_orb.yaml", "loop_optimizers.yaml", "object_configs.yaml",
+                                      "registration.yaml", "replay_registration.yaml", "robustness.yaml",
+                                      "stability_checks.yaml"}));
 }
 
 SweepSpec specOf(const std::string& text, test::TempFolder& folder) {

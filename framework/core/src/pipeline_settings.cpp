@@ -26,17 +26,16 @@ const ParamSchema& pipelineSchema() {
            "the first view after a support change must register to the model with at least this fitness for its "
            "stance to count as recognised (part of the view is the newly shown side, which the model lacks)")
         .range(0.0, 1.0);
-    s.real("stance_confirm_conflict", 0.02, "",
-           "... and is confirmed outright when the model, so placed on the table, puts at most this share of its "
-           "points where the camera sees through (a point more than 1 cm in front of the measured depth); else the "
-           "global registration's best fit is weighed against it")
-        .range(0.0, 1.0);
     s.real("stance_max_conflict", 0.15, "",
-           "no stance counts that puts more than this share of the model where the camera sees through")
+           "... and may put at most this share of the model where the camera sees through (a model point more "
+           "than 1 cm in front of the measured depth)")
         .range(0.0, 1.0);
-    s.real("stance_max_height_error", 0.005, "m",
-           "... or whose model top, so placed, stands further than this from the top of the view (a box's sides "
-           "of 119 and 128 mm fit one view nearly equally well; their heights do not)")
+    s.real("stance_confirm_conflict", 0.02, "",
+           "the arm's intended stance stands unless it puts more than this share of the model where the camera "
+           "sees through and, at once, its top further than stance_max_height_error from the view's; then the "
+           "global registration's best fit may take over")
+        .range(0.0, 1.0);
+    s.real("stance_max_height_error", 0.005, "m", "... (the top of a box's two sides of 119 and 128 mm)")
         .range(0.0, 0.5);
     s.integer("non_neighbour_stride", 3, "", "every n-th frame also gets an edge to the frame two ahead").range(1, 100);
     // Model.

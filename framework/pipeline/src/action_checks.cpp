@@ -122,13 +122,16 @@ namespace {
 
 /// One explanation of the first view after a support change.
 struct StancePose {
-  Pose3 T_M_L = Pose3::Identity();  ///< the model in the new loop's frame (the table frame now), on the table
+  Pose3 T_M_L = Pose3::Identity();  ///< the model in the new loop's frame (the table frame now)
   double fitness = 0.0, conflict = 1.0, gap = 0.0;
   double height_error = 0.0;  ///< the model's top so placed minus the view's top
   ObbSide down = ObbSide::NegZ;
-  bool admissible(const Settings& s) const {
-    return fitness >= s.stance_min_fitness && conflict <= s.stance_max_conflict &&
-           std::abs(height_error) <= s.stance_max_height_error;
+  /// Fits, and fills no more than a little space the camera sees through.
+  bool plausible(const Settings& s) const { return fitness >= s.stance_min_fitness && conflict <= s.stance_max_conflict; }
+  /// ... and is not contradicted by both symptoms of a wrong stance at once:
+  /// seen-through space beyond the confirming share, and a top at another height.
+  bool consistent(const Settings& s) const {
+    return plausible(s) && (conflict <= s.stance_confirm_conflict || std::abs(height_error) <= s.stance_max_height_error);
   }
 };
 
@@ -157,19 +160,21 @@ Stance recogniseStance(const Settings& s, Registration& registration, const Poin
   StancePose chosen = intended;
   bool took_global = false;
   std::string weighed;
-  if (!(intended.admissible(s) && intended.conflict <= s.stance_confirm_conflict)) {
-    // Not confirmed outright: a single view fits a wrong stance nearly as
-    // well as the right one (the milk box on +Z instead of +X: fitness 0.48,
-    // 5.5 % seen through, its top 9 mm low; the right one, found globally,
-    // 0.89, 3.6 %). Neither fitness nor that share tells them apart in
-    // general: a can's upside-down twin explains its new bottom with the old
-    // top (fitness 0.99 against 0.72 for the truth). So the global
-    // registration's best fit takes over only when the intended pose is not
-    // admissible; a symmetric object's twins are, and the arm's motion decides.
+  if (!intended.consistent(s)) {
+    // A single view fits a wrong stance nearly as well as the right one, and
+    // no one figure tells them apart: the milk box tipped onto +X after a
+    // +Y+Z change fits the intended +Z at 0.48, 6.1 % seen through, its top
+    // 11 mm low (+X: 0.89, 2.2 %, 0.9 mm); a flipped can's upside-down twin
+    // explains its new bottom with the old top at 0.99 against the truth's
+    // 0.72, with the same share; a one-loop box flipped as asked stands 7 mm
+    // low (its sides' lowest band was never seen) but fills 1.9 %. So the
+    // arm's motion stands unless both symptoms show, and then the global
+    // registration's best fit takes over only when it is consistent and
+    // fills less seen-through space.
     perception::InterLoopOptions options;
     options.min_fitness = 2.0;  // never "fits": the global step runs and returns its best fitness
     const StancePose global = explain(perception::registerLoop(view_W, model_M, prior_T_M_L, registration, options).registration);
-    took_global = global.admissible(s) && !intended.admissible(s);
+    took_global = global.consistent(s) && global.conflict < intended.conflict;
     if (took_global) chosen = global;
     const StancePose& other = took_global ? intended : global;
     weighed = std::string("; against ") + (took_global ? "ICP from the intended motion" : "the global registration") + ": " +
@@ -181,7 +186,7 @@ Stance recogniseStance(const Settings& s, Registration& registration, const Poin
   v.action = "support change " + task.name();
   v.arm = arm.message;
   v.fitness = chosen.fitness;
-  stance.recognised = chosen.admissible(s);
+  stance.recognised = chosen.plausible(s);
   stance.as_intended = stance.recognised && !took_global;
   stance.motion_W = chosen.T_M_L.inverse() * T_W_M_before.inverse();
   stance.down = chosen.down;
@@ -194,9 +199,7 @@ Stance recogniseStance(const Settings& s, Registration& registration, const Poin
     v.verdict = "unrecognised";
     v.note = "the camera does not recognise the stance after the change (best: " + how +
              "; needs fitness >= pipeline.stance_min_fitness " + fixed(s.stance_min_fitness, 2) +
-             ", at most pipeline.stance_max_conflict " + fixed(100 * s.stance_max_conflict, 0) +
-             " % seen through and the top within pipeline.stance_max_height_error " +
-             fixed(s.stance_max_height_error * 1e3, 0) + " mm of the view's)";
+             " and at most pipeline.stance_max_conflict " + fixed(100 * s.stance_max_conflict, 0) + " % seen through)";
   } else if (stance.down == sideDown(obb_before, Pose3::Identity())) {
     v.verdict = "same side down";
     v.note = std::string("the object still stands on ") + toString(stance.down) + " (" + how + ")";

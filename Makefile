@@ -5,7 +5,7 @@ JOBS ?= $(shell nproc)
 CMAKE_ARGS ?=
 AOM := $(BUILD_DIR)/bin/aom
 
-.PHONY: all deps configure build run test bench clean
+.PHONY: all deps configure build run test bench acceptance clean
 
 all: build
 
@@ -24,6 +24,13 @@ run: build
 
 test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+
+# configs/default.yaml on the 13 public objects x 3 seeds (configs/sweeps/acceptance.yaml),
+# into a new folder; prints the table and fails when the targets are missed.
+ACCEPTANCE_DIR ?= runs/acceptance/$(shell date +%Y%m%d-%H%M%S)
+acceptance: build
+	$(AOM) sweep configs/sweeps/acceptance.yaml --jobs $(JOBS) --out $(ACCEPTANCE_DIR)
+	python3 scripts/acceptance_table.py $(ACCEPTANCE_DIR)
 
 bench: deps
 	cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release -DAOM_BUILD_BENCHMARKS=ON $(CMAKE_ARGS)

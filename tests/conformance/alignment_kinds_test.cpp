@@ -6,7 +6,7 @@
 namespace aom::conformance {
 namespace {
 
-class RegistrationConformance : public ::testing::TestWithParam<std::string> {};
+class RegistrationConformance : public PluginSuite {};
 
 TEST_P(RegistrationConformance, ACloudAlignedToItselfFromIdentityStaysAtIdentity) {
   Host host(GetParam());
@@ -26,7 +26,7 @@ TEST_P(RegistrationConformance, EmptyInputIsRefusedByName) {
 
 INSTANTIATE_TEST_SUITE_P(Found, RegistrationConformance, ::testing::ValuesIn(pluginsOfKind("registration")), nameOf);
 
-class LoopOptimizerConformance : public ::testing::TestWithParam<std::string> {};
+class LoopOptimizerConformance : public PluginSuite {};
 
 // Four frames a quarter turn apart with exactly consistent edges, closure
 // included: the relative poses must come back unchanged.
@@ -64,7 +64,7 @@ TEST_P(LoopOptimizerConformance, AnEdgeOutsideTheGraphIsRefusedByName) {
 
 INSTANTIATE_TEST_SUITE_P(Found, LoopOptimizerConformance, ::testing::ValuesIn(pluginsOfKind("loop_optimizer")), nameOf);
 
-class MesherConformance : public ::testing::TestWithParam<std::string> {};
+class MesherConformance : public PluginSuite {};
 
 TEST_P(MesherConformance, MeshesTheBoxIntoValidTrianglesNearItsPoints) {
   Host host(GetParam());

@@ -9,7 +9,7 @@
 namespace aom::conformance {
 namespace {
 
-class AnyPlugin : public ::testing::TestWithParam<std::string> {};
+class AnyPlugin : public PluginSuite {};
 
 TEST_P(AnyPlugin, DescribesItselfCompletely) {
   Host host(GetParam());

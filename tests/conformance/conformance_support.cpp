@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -29,6 +30,19 @@ std::string configFor(const core::PluginEntry& entry) {
 }
 
 }  // namespace
+
+std::string missingSharedData(const std::string& plugin) {
+  const fs::path file = fs::path(AOM_SOURCE_DIR) / "tests" / "conformance" / "configs" / (plugin + ".yaml");
+  std::ifstream in(file);
+  std::stringstream text;
+  text << in.rdbuf();
+  if (text.str().find("AOM_SHARED_DATA") == std::string::npos) return "";
+  const char* env = std::getenv("AOM_SHARED_DATA");
+  const fs::path shared = env != nullptr ? fs::path(env) : fs::path(AOM_SOURCE_DIR) / ".." / "shared" / "data";
+  if (fs::is_directory(shared)) return "";
+  return "../shared/data absent (" + shared.string() + "), which " + file.filename().string() +
+         " needs: set AOM_SHARED_DATA to run this test";
+}
 
 std::vector<std::string> pluginsOfKind(const std::string& kind) {
   core::PluginRegistry registry;

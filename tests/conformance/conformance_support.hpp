@@ -21,6 +21,19 @@ namespace aom::conformance {
 /// Names of every plugin of `kind` found ("" kind: all plugins).
 std::vector<std::string> pluginsOfKind(const std::string& kind);
 
+/// Why the plugin's conformance config cannot be used here: it names
+/// ../shared/data (a robot model, a mesh) and that folder is absent; "" when it can.
+std::string missingSharedData(const std::string& plugin);
+
+/// The base of every suite over plugins: skips, with the reason, a plugin
+/// whose conformance config needs ../shared/data when it is absent.
+class PluginSuite : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override {
+    if (const std::string why = missingSharedData(GetParam()); !why.empty()) GTEST_SKIP() << why;
+  }
+};
+
 /// A host with one instance of the plugin under test (id = its kind) and
 /// whatever its conformance config adds.
 class Host {

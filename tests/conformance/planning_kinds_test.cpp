@@ -7,7 +7,7 @@
 namespace aom::conformance {
 namespace {
 
-class ArmConformance : public ::testing::TestWithParam<std::string> {};
+class ArmConformance : public PluginSuite {};
 
 TEST_P(ArmConformance, RefusesAPushWhoseDirectionIsNotAUnitVector) {
   Host host(GetParam());
@@ -35,7 +35,7 @@ TEST_P(ArmConformance, APushNearTheTableCentreEitherSucceedsOrSaysWhy) {
 
 INSTANTIATE_TEST_SUITE_P(Found, ArmConformance, ::testing::ValuesIn(pluginsOfKind("arm")), nameOf);
 
-class PushPlannerConformance : public ::testing::TestWithParam<std::string> {};
+class PushPlannerConformance : public PluginSuite {};
 
 TEST_P(PushPlannerConformance, PushesAPointOnTheObjectAlongTheTable) {
   Host host(GetParam());
@@ -70,7 +70,7 @@ void checkAllSidesScoredDeterministically(Kind& kind) {
   }
 }
 
-class GraspEvaluatorConformance : public ::testing::TestWithParam<std::string> {};
+class GraspEvaluatorConformance : public PluginSuite {};
 
 TEST_P(GraspEvaluatorConformance, ScoresEverySideDeterministicallyAndExplainsRefusals) {
   Host host(GetParam());
@@ -79,7 +79,7 @@ TEST_P(GraspEvaluatorConformance, ScoresEverySideDeterministicallyAndExplainsRef
 
 INSTANTIATE_TEST_SUITE_P(Found, GraspEvaluatorConformance, ::testing::ValuesIn(pluginsOfKind("grasp_evaluator")), nameOf);
 
-class StabilityCheckerConformance : public ::testing::TestWithParam<std::string> {};
+class StabilityCheckerConformance : public PluginSuite {};
 
 TEST_P(StabilityCheckerConformance, ScoresEverySideDeterministicallyAndExplainsRefusals) {
   Host host(GetParam());
@@ -95,7 +95,7 @@ TEST_P(StabilityCheckerConformance, ABoxStandsOnItsLargestFace) {
 INSTANTIATE_TEST_SUITE_P(Found, StabilityCheckerConformance, ::testing::ValuesIn(pluginsOfKind("stability_checker")),
                          nameOf);
 
-class TaskScorerConformance : public ::testing::TestWithParam<std::string> {};
+class TaskScorerConformance : public PluginSuite {};
 
 TaskFactors goodFactors() {
   TaskFactors f;

@@ -7,7 +7,7 @@
 namespace aom::conformance {
 namespace {
 
-class WorldConformance : public ::testing::TestWithParam<std::string> {};
+class WorldConformance : public PluginSuite {};
 
 TEST_P(WorldConformance, TimeAdvancesByWhatIsAskedAndNegativeStepsAreRefused) {
   Host host(GetParam());
@@ -32,7 +32,7 @@ TEST_P(WorldConformance, GroundTruthWhenPresentIsRigidAndItsMeshIndexesItsVertic
 
 INSTANTIATE_TEST_SUITE_P(Found, WorldConformance, ::testing::ValuesIn(pluginsOfKind("world")), nameOf);
 
-class CameraConformance : public ::testing::TestWithParam<std::string> {};
+class CameraConformance : public PluginSuite {};
 
 TEST_P(CameraConformance, FramesMatchTheIntrinsicsAndAreNumberedInOrder) {
   Host host(GetParam());
@@ -51,7 +51,7 @@ TEST_P(CameraConformance, FramesMatchTheIntrinsicsAndAreNumberedInOrder) {
 
 INSTANTIATE_TEST_SUITE_P(Found, CameraConformance, ::testing::ValuesIn(pluginsOfKind("camera")), nameOf);
 
-class SegmenterConformance : public ::testing::TestWithParam<std::string> {};
+class SegmenterConformance : public PluginSuite {};
 
 TEST_P(SegmenterConformance, FindsTheBoxAndItsPointsLieInItsMask) {
   Host host(GetParam());
@@ -82,7 +82,7 @@ TEST_P(SegmenterConformance, AnEmptyFrameIsAnObjectLostResultNotAnException) {
 
 INSTANTIATE_TEST_SUITE_P(Found, SegmenterConformance, ::testing::ValuesIn(pluginsOfKind("segmenter")), nameOf);
 
-class FeaturesConformance : public ::testing::TestWithParam<std::string> {};
+class FeaturesConformance : public PluginSuite {};
 
 TEST_P(FeaturesConformance, IdenticalFramesGiveIdentityOrTheFlaggedFallback) {
   Host host(GetParam());

@@ -3,7 +3,10 @@
 // Checked twice: through the library (exact set of lines) and through
 // `aom validate` (exit status 2, every line on stderr).
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 
 #include <gtest/gtest.h>
 
@@ -90,6 +93,14 @@ INSTANTIATE_TEST_SUITE_P(Corpus, GoodConfig, ::testing::ValuesIn(corpusFiles("te
 class ShippedConfig : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ShippedConfig, ValidatesWithExitZero) {
+  // A config naming ../shared/data (a robot model) needs it to validate.
+  std::ifstream in(fs::path("configs") / GetParam());
+  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  const char* env = std::getenv("AOM_SHARED_DATA");
+  const fs::path shared = env != nullptr ? fs::path(env) : fs::path(AOM_SOURCE_DIR) / ".." / "shared" / "data";
+  if (text.find("AOM_SHARED_DATA") != std::string::npos && !fs::is_directory(shared))
+    GTEST_SKIP() << "../shared/data absent (" << shared.string() << "), which configs/" << GetParam()
+                 << " names: set AOM_SHARED_DATA to run this test";
   const auto result = test::runAom("validate configs/" + GetParam());
   EXPECT_EQ(result.exit_code, 0) << result.err;
 }

@@ -143,6 +143,28 @@ time_limit: 1.5m
   EXPECT_EQ(plan.cells[23].index, 23u);
 }
 
+// An object entry may describe the rest of its world (mass, friction): its
+// `set` comes after the object itself.
+TEST(SweepFile, AnObjectsOwnSetFollowsTheObject) {
+  test::TempFolder folder("sweep_file_object_set");
+  const SweepSpec spec = specOf(R"(
+base: ../base.yaml
+variants: [{label: a, set: {pipeline.max_loops: 2}}]
+objects: [milk_box_blue, {label: heavy_can, object: soup_can, set: {world.mass: 0.349, world.object_friction: 0.6}}]
+seeds: [1]
+)", folder);
+  const SweepPlan plan = planSweep(spec);
+  ASSERT_EQ(plan.cells.size(), 2u);
+  const std::string base = (folder.path() / "base.yaml").lexically_normal().string();
+  EXPECT_EQ(plan.cells[0].arguments, (std::vector<std::string>{"run", base, "--seed", "1", "--set", "pipeline.max_loops=2",
+                                                               "--set", "world.object=milk_box_blue"}));
+  EXPECT_EQ(plan.cells[1].id, "a__heavy_can__s1");
+  EXPECT_EQ(plan.cells[1].arguments,
+            (std::vector<std::string>{"run", base, "--seed", "1", "--set", "pipeline.max_loops=2", "--set",
+                                      "world.object=soup_can", "--set", "world.mass=0.349", "--set",
+                                      "world.object_friction=0.6"}));
+}
+
 TEST(SweepFile, ARecordingOnTheObjectsAxisSetsTheReplayCamerasRecording) {
   test::TempFolder folder("sweep_file_recording");
   for (const char* name : {"lab_milk", "lab_box"}) {

@@ -31,25 +31,24 @@ double tiltDeg(const Pose3& motion) {
 
 }  // namespace
 
-double highestPoint(const PointCloud& cloud) {
+namespace {
+
+/// The height below which the share `q` of the points lies.
+double heightQuantile(const PointCloud& cloud, double q) {
   if (cloud.empty()) return 0.0;
   std::vector<float> z;
   z.reserve(cloud.size());
   for (const auto& p : cloud.xyz) z.push_back(p.z());
-  const std::size_t k = std::min(z.size() - 1, std::size_t(0.998 * double(z.size())));
+  const std::size_t k = std::min(z.size() - 1, std::size_t(q * double(z.size())));
   std::nth_element(z.begin(), z.begin() + std::ptrdiff_t(k), z.end());
   return z[k];
 }
 
-double topHeight(const PointCloud& object_W) {
-  if (object_W.empty()) return 0.0;
-  std::vector<float> z;
-  z.reserve(object_W.size());
-  for (const auto& p : object_W.xyz) z.push_back(p.z());
-  const std::size_t k = std::min(z.size() - 1, std::size_t(0.98 * double(z.size())));
-  std::nth_element(z.begin(), z.begin() + std::ptrdiff_t(k), z.end());
-  return z[k];
-}
+}  // namespace
+
+double highestPoint(const PointCloud& cloud) { return heightQuantile(cloud, 0.998); }
+
+double topHeight(const PointCloud& object_W) { return heightQuantile(object_W, 0.98); }
 
 ActionVerdict judgePush(const Settings& s, const PushAction& push, const ActionResult& arm, const Segmentation& before,
                         const Segmentation& after, const RegistrationResult& registration, bool registered) {

@@ -34,7 +34,7 @@ const std::vector<std::string> kTopKeys{"name",   "description", "base",    "set
                                         "object_key", "seeds",   "repeat",  "time_limit", "metrics",  "baseline",
                                         "bootstrap"};
 const std::vector<std::string> kVariantKeys{"label", "config", "set"};
-const std::vector<std::string> kObjectKeys{"label", "object", "recording"};
+const std::vector<std::string> kObjectKeys{"label", "object", "recording", "set"};
 const std::string kRecordingPrefix = "recording:";
 const std::vector<std::string> kSeedRangeKeys{"from", "to"};
 const std::vector<std::string> kBootstrapKeys{"samples", "seed"};
@@ -288,7 +288,7 @@ class SweepReader {
 
   /// An entry of the objects axis: NAME, mesh:PATH, recording:PATH or {label, object | recording}.
   std::optional<ObjectChoice> readObjectEntry(const ConfigNode& item, const std::string& prefix) {
-    ObjectChoice choice{"", "", item.location(), ""};
+    ObjectChoice choice{"", "", item.location(), "", {}};
     std::optional<std::string> label;
     if (item.isScalar() && item.value().rfind(kRecordingPrefix, 0) == 0) {
       choice.recording = item.value().substr(kRecordingPrefix.size());
@@ -308,6 +308,7 @@ class SweepReader {
       if (object) choice.value = object->value();
       else choice.recording = recording->value();
       if (const ConfigNode* text = scalarAt(item, "label", prefix + ".")) label = text->value();
+      if (const ConfigNode* set = item.find("set")) choice.overrides = readOverrides(*set, prefix + ".set");
     } else {
       problems_.add(item.location(), prefix,
                     "expected an object name, mesh:PATH, recording:PATH or {label, object | recording}; got " + item.describe());
@@ -555,6 +556,7 @@ std::vector<Override> cellOverrides(const SweepSpec& spec, const Variant& varian
   out.insert(out.end(), variant.overrides.begin(), variant.overrides.end());
   if (!object.recording.empty()) out.push_back({std::string(kRecordingKey) + "=" + object.recording, object.location});
   else if (!object.value.empty()) out.push_back({spec.object_key + "=" + object.value, object.location});
+  out.insert(out.end(), object.overrides.begin(), object.overrides.end());
   return out;
 }
 

@@ -34,6 +34,9 @@ struct ObjectChoice {
   /// A recording folder as written (`recording: PATH`), set as `recording_key`
   /// instead of `object_key`: the cell replays it (a replay config's camera).
   std::string recording;
+  /// What else describes this object's world (`set: {world.mass: 0.411}`),
+  /// applied after the object itself.
+  std::vector<Override> overrides;
 };
 
 /// The key a recording on the objects axis sets: the replay camera holds the

@@ -74,20 +74,21 @@ TEST(ActionChecks, AnObjectPushedOutOfTheWorkspaceIsLostToTheSegmenter) {
 }
 
 // After the arm has put the box on the side it was asked for, the world turns
-// it a quarter turn about the table's y axis: another side is down. The
-// camera finds which, the next loop goes on from there, and the model is
-// still complete.
+// it a quarter turn about the table's x axis: it stands on its end. The
+// camera finds that the intended stance cannot be (it would fill space the
+// camera sees through), finds the one it is in, the next loop goes on from
+// there, and the model is still complete.
 TEST(ActionChecks, ASupportChangeThatLandsOnAnotherSideIsRecognisedAndTheModelIsStillComplete) {
   TempFolder folder("other_side");
   const fs::path out = folder.path() / "run";
   const CommandResult result = runAom(kFastRun +
                                       "--set pipeline.max_loops=3 --set world.test_disturbance=tip "
-                                      "--set world.test_disturbance_axis=y --set world.test_disturbance_on=support_change "
+                                      "--set world.test_disturbance_axis=x --set world.test_disturbance_on=support_change "
                                       "--out " + out.string());
   ASSERT_EQ(result.exit_code, 0) << result.err;
   const std::vector<std::string> landed = rowsWithVerdict(out, "landed on another side");
   ASSERT_EQ(landed.size(), 1u) << fileText(out / "verdicts.csv");
-  EXPECT_NE(landed[0].find("+X is down"), std::string::npos) << "the quarter turn about y puts the box's +X down: "
+  EXPECT_NE(landed[0].find("+Y is down"), std::string::npos) << "the quarter turn about x stands the box on its end: "
                                                              << landed[0];
   const nlohmann::json metrics = metricsOf(out);
   std::cout << "loops " << metrics["loops"] << ", complete " << metrics["complete"] << ", completeness at 3 mm "

@@ -26,17 +26,10 @@ const ParamSchema& pipelineSchema() {
            "the first view after a support change must register to the model with at least this fitness for its "
            "stance to count as recognised (part of the view is the newly shown side, which the model lacks)")
         .range(0.0, 1.0);
-    s.real("stance_max_conflict", 0.15, "",
+    s.real("stance_max_conflict", 0.25, "",
            "... and may put at most this share of the model where the camera sees through (a model point more "
            "than 1 cm in front of the measured depth)")
         .range(0.0, 1.0);
-    s.real("stance_confirm_conflict", 0.02, "",
-           "the arm's intended stance stands unless it puts more than this share of the model where the camera "
-           "sees through and, at once, its top further than stance_max_height_error from the view's; then the "
-           "global registration's best fit may take over")
-        .range(0.0, 1.0);
-    s.real("stance_max_height_error", 0.005, "m", "... (the top of a box's two sides of 119 and 128 mm)")
-        .range(0.0, 0.5);
     s.integer("non_neighbour_stride", 3, "", "every n-th frame also gets an edge to the frame two ahead").range(1, 100);
     // Model.
     s.real("model_voxel", 0.002, "m", "voxel of the fused model (model.ply)").range(0.0005, 0.05);

@@ -127,11 +127,6 @@ struct StancePose {
   ObbSide down = ObbSide::NegZ;
   /// Fits, and fills no more than a little space the camera sees through.
   bool plausible(const Settings& s) const { return fitness >= s.stance_min_fitness && conflict <= s.stance_max_conflict; }
-  /// ... and is not contradicted by both symptoms of a wrong stance at once:
-  /// seen-through space beyond the confirming share, and a top at another height.
-  bool consistent(const Settings& s) const {
-    return plausible(s) && (conflict <= s.stance_confirm_conflict || std::abs(height_error) <= s.stance_max_height_error);
-  }
 };
 
 }  // namespace
@@ -159,21 +154,19 @@ Stance recogniseStance(const Settings& s, Registration& registration, const Poin
   StancePose chosen = intended;
   bool took_global = false;
   std::string weighed;
-  if (!intended.consistent(s)) {
-    // A single view fits a wrong stance nearly as well as the right one, and
-    // no one figure tells them apart: the milk box tipped onto +X after a
-    // +Y+Z change fits the intended +Z at 0.48, 6.1 % seen through, its top
-    // 11 mm low (+X: 0.89, 2.2 %, 0.9 mm); a flipped can's upside-down twin
-    // explains its new bottom with the old top at 0.99 against the truth's
-    // 0.72, with the same share; a one-loop box flipped as asked stands 7 mm
-    // low (its sides' lowest band was never seen) but fills 1.9 %. So the
-    // arm's motion stands unless both symptoms show, and then the global
-    // registration's best fit takes over only when it is consistent and
-    // fills less seen-through space.
+  if (!intended.plausible(s)) {
+    // The arm's motion stands whenever it explains the view: a single view
+    // fits a wrong stance nearly as well as the right one, and no one figure
+    // tells them apart (measured on the milk box and the cans: a flipped
+    // can's upside-down twin fits its new bottom at 0.99 against the truth's
+    // 0.72; a flipped one-loop box, its sides' lowest band never seen, fits
+    // the truth at 0.49-0.55 with 2-10 % seen through and its top 7 mm low,
+    // and a wrong twin at 0.81-0.92). Only when it does not is the global
+    // registration's best fit asked which stance the object is in.
     perception::InterLoopOptions options;
     options.min_fitness = 2.0;  // never "fits": the global step runs and returns its best fitness
     const StancePose global = explain(perception::registerLoop(view_W, model_M, prior_T_M_L, registration, options).registration);
-    took_global = global.consistent(s) && global.conflict < intended.conflict;
+    took_global = global.plausible(s);
     if (took_global) chosen = global;
     const StancePose& other = took_global ? intended : global;
     weighed = std::string("; against ") + (took_global ? "ICP from the intended motion" : "the global registration") + ": " +

@@ -44,9 +44,7 @@ struct Settings {
   double tip_max_tilt_deg = 10.0;
   double tip_max_height_change = 0.004;
   double stance_min_fitness = 0.4;
-  double stance_confirm_conflict = 0.02;
-  double stance_max_conflict = 0.15;
-  double stance_max_height_error = 0.005;
+  double stance_max_conflict = 0.25;
   int non_neighbour_stride = 3;
   double model_voxel = 0.002;
   double model_smoothing_radius = 0.006;

@@ -38,7 +38,8 @@ std::string missingSharedData(const std::string& plugin) {
   text << in.rdbuf();
   if (text.str().find("AOM_SHARED_DATA") == std::string::npos) return "";
   const char* env = std::getenv("AOM_SHARED_DATA");
-  const fs::path shared = env != nullptr ? fs::path(env) : fs::path(AOM_SOURCE_DIR) / ".." / "shared" / "data";
+  // As ${AOM_SHARED_DATA:-...} in the configs: empty counts as unset.
+  const fs::path shared = env != nullptr && *env != '\0' ? fs::path(env) : fs::path(AOM_SOURCE_DIR) / ".." / "shared" / "data";
   if (fs::is_directory(shared)) return "";
   return "../shared/data absent (" + shared.string() + "), which " + file.filename().string() +
          " needs: set AOM_SHARED_DATA to run this test";

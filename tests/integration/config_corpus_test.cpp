@@ -93,15 +93,13 @@ INSTANTIATE_TEST_SUITE_P(Corpus, GoodConfig, ::testing::ValuesIn(corpusFiles("te
 class ShippedConfig : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ShippedConfig, ValidatesWithExitZero) {
-  // A config naming ../shared/data (a robot model) needs it to validate.
-  std::ifstream in(fs::path("configs") / GetParam());
-  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  const char* env = std::getenv("AOM_SHARED_DATA");
-  const fs::path shared = env != nullptr ? fs::path(env) : fs::path(AOM_SOURCE_DIR) / ".." / "shared" / "data";
-  if (text.find("AOM_SHARED_DATA") != std::string::npos && !fs::is_directory(shared))
-    GTEST_SKIP() << "../shared/data absent (" << shared.string() << "), which configs/" << GetParam()
-                 << " names: set AOM_SHARED_DATA to run this test";
   const auto result = test::runAom("validate configs/" + GetParam());
+  // A config whose files live in ../shared/data (a robot model) cannot validate without it.
+  const char* env = std::getenv("AOM_SHARED_DATA");
+  const fs::path shared = env != nullptr && *env != '\0' ? fs::path(env) : fs::path(AOM_SOURCE_DIR) / ".." / "shared" / "data";
+  if (result.exit_code != 0 && !fs::is_directory(shared) && (result.err.find("shared/data") != std::string::npos || result.err.find(shared.string()) != std::string::npos))
+    GTEST_SKIP() << "../shared/data absent (" << shared.string() << "), which configs/" << GetParam()
+                 << " needs: set AOM_SHARED_DATA to run this test (" << result.err << ")";
   EXPECT_EQ(result.exit_code, 0) << result.err;
 }
 

@@ -1,4 +1,5 @@
 #include "conformance_support.hpp"
+#include "../support/shared_data.hpp"
 
 #include <unistd.h>
 
@@ -37,9 +38,7 @@ std::string missingSharedData(const std::string& plugin) {
   std::stringstream text;
   text << in.rdbuf();
   if (text.str().find("AOM_SHARED_DATA") == std::string::npos) return "";
-  const char* env = std::getenv("AOM_SHARED_DATA");
-  // As ${AOM_SHARED_DATA:-...} in the configs: empty counts as unset.
-  const fs::path shared = env != nullptr && *env != '\0' ? fs::path(env) : fs::path(AOM_SOURCE_DIR) / ".." / "shared" / "data";
+  const fs::path shared = test::sharedDataFolder();
   if (fs::is_directory(shared)) return "";
   return "../shared/data absent (" + shared.string() + "), which " + file.filename().string() +
          " needs: set AOM_SHARED_DATA to run this test";

@@ -19,6 +19,7 @@
 #include "aom/evaluation/metrics.hpp"
 #include "plugin_host.hpp"
 #include "shapes.hpp"
+#include "../support/shared_data.hpp"
 
 namespace aom::test {
 namespace {
@@ -140,8 +141,7 @@ TEST(CgalPoisson, EstimatesNormalsWhenTheCloudHasNone) {
 // partial and open. CGAL's surface mesher ran for over six minutes on it (2.5
 // GB) before the budget; now it ends with a mesh through the points.
 TEST(CgalPoisson, ThePartialOpenRegressionModelEndsWithAMeshNearItsPoints) {
-  const char* shared = std::getenv("AOM_SHARED_DATA");
-  const std::string path = std::string(shared ? shared : AOM_SOURCE_DIR "/../shared/data") + "/regressions/partial_open_model.ply";
+  const std::string path = (sharedDataFolder() / "regressions" / "partial_open_model.ply").string();
   if (!std::ifstream(path)) GTEST_SKIP() << "../shared/data absent (" << path << "): set AOM_SHARED_DATA to run this test";
   const PointCloud model = evaluation::readPlyCloud(path);
   const TriangleMesh mesh = reconstruct("cgal_poisson", model);

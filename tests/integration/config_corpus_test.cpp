@@ -12,6 +12,7 @@
 
 #include "aom/core/config.hpp"
 #include "test_support.hpp"
+#include "../support/shared_data.hpp"
 
 namespace fs = std::filesystem;
 using namespace aom;
@@ -95,8 +96,7 @@ class ShippedConfig : public ::testing::TestWithParam<std::string> {};
 TEST_P(ShippedConfig, ValidatesWithExitZero) {
   const auto result = test::runAom("validate configs/" + GetParam());
   // A config whose files live in ../shared/data (a robot model) cannot validate without it.
-  const char* env = std::getenv("AOM_SHARED_DATA");
-  const fs::path shared = env != nullptr && *env != '\0' ? fs::path(env) : fs::path(AOM_SOURCE_DIR) / ".." / "shared" / "data";
+  const fs::path shared = test::sharedDataFolder();
   if (result.exit_code != 0 && !fs::is_directory(shared) && (result.err.find("shared/data") != std::string::npos || result.err.find(shared.string()) != std::string::npos))
     GTEST_SKIP() << "../shared/data absent (" << shared.string() << "), which configs/" << GetParam()
                  << " needs: set AOM_SHARED_DATA to run this test (" << result.err << ")";

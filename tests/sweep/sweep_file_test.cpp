@@ -15,6 +15,7 @@
 #include "aom/sweep/plan.hpp"
 #include "aom/sweep/sweep_file.hpp"
 #include "test_support.hpp"
+#include "../support/shared_data.hpp"
 
 namespace aom::sweep {
 namespace {
@@ -81,8 +82,7 @@ TEST_P(ExampleSweep, IsValidWithEveryCellsConfig) {
   const std::vector<std::string> problems = problemsOf("configs/sweeps/" + GetParam());
   ::unsetenv("AOM_RECORDING");
   // A sweep over the YCB meshes of ../shared/data cannot validate without them (mesh files are checked).
-  const char* env = std::getenv("AOM_SHARED_DATA");
-  const fs::path shared = env != nullptr && *env != '\0' ? fs::path(env) : fs::path(AOM_SOURCE_DIR) / ".." / "shared" / "data";
+  const fs::path shared = test::sharedDataFolder();
   if (!problems.empty() && !fs::is_directory(shared) && (problems.front().find("shared/data") != std::string::npos || problems.front().find(shared.string()) != std::string::npos))
     GTEST_SKIP() << "../shared/data absent (" << shared.string() << "), which configs/sweeps/" << GetParam()
                  << " needs: set AOM_SHARED_DATA to run this test (" << problems.front() << ")";

@@ -193,15 +193,21 @@ class Pipeline::Impl {
     try {
       return capture(last_centroid);
     } catch (const Error& error) {
-      ActionVerdict verdict;
-      verdict.loop = loop;
-      verdict.action = action;
-      verdict.arm = arm.message;
-      verdict.verdict = "object lost";
-      verdict.note = error.what();
-      outputs_.writeVerdict(verdict);
+      writeVerdict(loop, action, arm, "object lost", error.what());
       throw;
     }
+  }
+
+  /// A verdict without registration evidence (the arm failed, the object is lost).
+  void writeVerdict(int loop, const std::string& action, const ActionResult& arm, const std::string& verdict,
+                    const std::string& note) const {
+    ActionVerdict v;
+    v.loop = loop;
+    v.action = action;
+    v.arm = arm.message;
+    v.verdict = verdict;
+    v.note = note;
+    outputs_.writeVerdict(v);
   }
 
   /// The highest segmented point: what the arm's free-space moves must clear.
@@ -600,12 +606,7 @@ class Pipeline::Impl {
         observer_->onAction(done);
       }
       if (!last.success) {
-        ActionVerdict verdict;
-        verdict.loop = record.loop;
-        verdict.action = "support change " + c.factors.task.name();
-        verdict.arm = last.message;
-        verdict.verdict = "arm failed";
-        outputs_.writeVerdict(verdict);
+        writeVerdict(record.loop, "support change " + c.factors.task.name(), last, "arm failed", "");
         log_.warn("support change " + c.factors.task.name() + " failed: " + last.message + "; trying the next task");
         continue;
       }

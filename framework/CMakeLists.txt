@@ -13,6 +13,7 @@ add_library(aom_framework STATIC
   core/src/config.cpp
   core/src/plugin_registry.cpp
   core/src/instances.cpp
+  core/src/derived_settings.cpp
   core/src/run_log.cpp
   core/src/run_directory.cpp
   core/src/pipeline_settings.cpp)

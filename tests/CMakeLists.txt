@@ -155,6 +155,7 @@ if(TARGET aom_pipeline AND TARGET aom_sim)
   find_package(nlohmann_json 3 REQUIRED)
   aom_test(aom_end_to_end_tests DEPENDS aom SOURCES integration/test_support.cpp end_to_end/end_to_end_test.cpp
     end_to_end/action_checks_test.cpp
+    end_to_end/unseen_objects_test.cpp
     end_to_end/checkpoint_store_test.cpp)
   target_include_directories(aom_end_to_end_tests PRIVATE integration)
   target_link_libraries(aom_end_to_end_tests PRIVATE nlohmann_json::nlohmann_json aom_pipeline)

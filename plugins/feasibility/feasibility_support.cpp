@@ -149,13 +149,53 @@ bool HiddenSupportRule::applies(const std::vector<Eigen::Vector2d>& near_side, c
   return use_footprint && standsOnTableNow(obb, side, table_tolerance) && !interiorObserved(near_side, obb, side);
 }
 
+double flatShare(const BoxCloud& cloud, const Obb&, ObbSide side) {
+  // Bands wide against the fused model's noise shell (~2 mm), narrower than a can's radius.
+  constexpr double kFlatBand = 0.003, kNearBand = 0.012;
+  const int axis = axisOf(side);
+  const double sign = signOf(side);
+  const auto [u, v] = planeAxes(axis);
+  // The face itself, not the box side: the box holds every point, the noisiest depth-edge ones a few mm out.
+  std::vector<double> heights;
+  heights.reserve(cloud.points.size());
+  for (const auto& p : cloud.points) heights.push_back(sign * p[axis]);
+  if (heights.size() < 50) return 1.0;
+  const auto k = std::ptrdiff_t(0.98 * double(heights.size() - 1));
+  std::nth_element(heights.begin(), heights.begin() + k, heights.end());
+  const double plane = heights[std::size_t(k)];
+  Eigen::Vector2d lo_flat = Eigen::Vector2d::Constant(1e9), hi_flat = -lo_flat, lo_near = lo_flat, hi_near = hi_flat;
+  std::size_t flat = 0, near = 0;
+  for (const auto& p : cloud.points) {
+    const double gap = std::abs(sign * p[axis] - plane);
+    const Eigen::Vector2d q(p[u], p[v]);
+    if (gap <= kNearBand) lo_near = lo_near.cwiseMin(q), hi_near = hi_near.cwiseMax(q), ++near;
+    if (gap <= kFlatBand) lo_flat = lo_flat.cwiseMin(q), hi_flat = hi_flat.cwiseMax(q), ++flat;
+  }
+  if (flat < 10 || near < 10) return 1.0;
+  const Eigen::Vector2d span_flat = hi_flat - lo_flat, span_near = hi_near - lo_near;
+  double share = 1.0;
+  for (int i = 0; i < 2; ++i)
+    if (span_near[i] > 1e-6) share = std::min(share, span_flat[i] / span_near[i]);
+  return share;
+}
+
+void RoundSideRule::declare(ParamSchema& s) {
+  s.real("min_flat_share", 0.75, "",
+         "a side is no support when less of its seen extent than this lies flat (within 3 mm of its face, against "
+         "within 12 mm): a round side rolls when pushed (a cylinder: 0.5 without noise; a flat face: ~1; 0: off)")
+      .range(0.0, 1.0);
+}
+
+RoundSideRule RoundSideRule::read(const Params& params) { return {params.real("min_flat_share")}; }
+
 Feasibility judgeStance(const BoxCloud& cloud, const Obb& obb, ObbSide side, const Eigen::Vector3d& point_B,
-                        const StanceRule& rule, const HiddenSupportRule& hidden) {
+                        const StanceRule& rule, const HiddenSupportRule& hidden, const RoundSideRule& round) {
   const std::string S2 = toString(side);
   std::vector<Eigen::Vector2d> polygon = pointsNearSide(cloud, obb, side, rule.band);
   std::string source = std::to_string(polygon.size()) + " points within " + rule.band_key + " " + fmt(rule.band) +
                        " m of " + S2;
-  if (hidden.applies(polygon, obb, side)) {
+  const bool stands_on_it = hidden.applies(polygon, obb, side);
+  if (stands_on_it) {
     source = "the footprint of all " + std::to_string(cloud.points.size()) + " points (" + S2 +
              " stands on the table now and hides its inside; " + source + ")";
     polygon = projectOntoSide(cloud, side);
@@ -177,6 +217,13 @@ Feasibility judgeStance(const BoxCloud& cloud, const Obb& obb, ObbSide side, con
     return {false, 0.0, std::string(rule.point_name) + " projects " + fmt(std::abs(margin)) + " m " +
                             (margin < 0 ? "outside" : "inside") + " the hull of " + source + "; it must lie " +
                             needed + ", else the object tips over"};
+  }
+  if (!stands_on_it && round.min_flat_share > 0) {
+    const double share = flatShare(cloud, obb, side);
+    if (share < round.min_flat_share)
+      return {false, 0.0, S2 + " is round: " + fmt(100 * share, 0) + " % of its seen extent lies within 3 mm of its "
+                              "face (of what lies within 12 mm), below min_flat_share " +
+                              fmt(100 * round.min_flat_share, 0) + " %; on it the object would roll"};
   }
   return {true, marginScore(hull, margin),
           std::string(rule.point_name) + " " + fmt(margin) + " m inside the hull of " + source + " (" +

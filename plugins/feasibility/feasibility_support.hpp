@@ -74,6 +74,25 @@ struct HiddenSupportRule {
   bool applies(const std::vector<Eigen::Vector2d>& near_side, const Obb& obb, ObbSide side) const;
 };
 
+/// Share of a side's seen extent that lies flat on its plane: per in-plane
+/// axis, the extent of the points within 3 mm of the face over that of the
+/// points within 12 mm, the smaller of the two axes (the face: the 98th
+/// percentile of the points along the side's normal). A flat face keeps ~1 (its
+/// extremes stay within 3 mm despite noise); a round side does not: a can of
+/// radius r lying on it, sqrt(2 r 3 mm) / sqrt(2 r 12 mm) = 0.5 across its
+/// axis (0.6-0.7 with the fused model's noise). 1 when the side has too few
+/// points to tell.
+double flatShare(const BoxCloud& cloud, const Obb& obb, ObbSide side);
+
+/// The rule that a round side is no support: it rolls when pushed (a can laid
+/// on its side rolled off the table at the first push). Shared by the
+/// stability checkers (declared in both schemas alike).
+struct RoundSideRule {
+  double min_flat_share = 0.75;
+  static void declare(ParamSchema& s);
+  static RoundSideRule read(const Params& params);
+};
+
 /// What a stability checker asks of the support polygon on side S2.
 struct StanceRule {
   double band = 0.005;          ///< points this close to S2's plane are on it
@@ -87,9 +106,10 @@ struct StanceRule {
 
 /// Whether `point_B` (box frame), projected along S2's normal, lies inside
 /// the convex hull of the points near S2 (or of the footprint when `hidden`
-/// applies) by `rule.min_margin`; the score is marginScore().
+/// applies) by `rule.min_margin`, and the side is flat (`round`; not checked
+/// for the hidden side it stands on now); the score is marginScore().
 Feasibility judgeStance(const BoxCloud& cloud, const Obb& obb, ObbSide side, const Eigen::Vector3d& point_B,
-                        const StanceRule& rule, const HiddenSupportRule& hidden);
+                        const StanceRule& rule, const HiddenSupportRule& hidden, const RoundSideRule& round);
 
 /// Fixed-point text of a number ("0.182").
 std::string fmt(double value, int precision = 3);

@@ -21,6 +21,7 @@ class ObbCenter final : public StabilityChecker {
     s.real("min_area", 0.001, "m^2", "smallest convex-hull area of the flat patch").range(0.0, 1.0);
     s.integer("min_patch_points", 10, "", "fewest model points on the flat patch").range(3, 1000000);
     HiddenSupportRule::declare(s);
+    RoundSideRule::declare(s);
     return s;
   }
 
@@ -34,6 +35,7 @@ class ObbCenter final : public StabilityChecker {
     rule_.min_margin = 0.0;  // inside is enough, as in the method
     rule_.point_name = "the OBB centre";
     hidden_ = HiddenSupportRule::read(params);
+    round_ = RoundSideRule::read(params);
     if (hidden_.use_footprint && hidden_.table_tolerance < rule_.band)
       throw ConfigError("table_tolerance", fmt(hidden_.table_tolerance) + " m is below flat_tolerance " +
                                                fmt(rule_.band) +
@@ -43,12 +45,13 @@ class ObbCenter final : public StabilityChecker {
 
   Feasibility doEvaluate(const PointCloud& model_W, const Obb& obb, ObbSide support, const Eigen::Vector3d&) override {
     if (auto why = unusableInput(model_W, obb)) return {false, 0.0, "cannot judge the stance: " + *why};
-    return judgeStance(toBoxFrame(model_W, obb), obb, support, Eigen::Vector3d::Zero(), rule_, hidden_);
+    return judgeStance(toBoxFrame(model_W, obb), obb, support, Eigen::Vector3d::Zero(), rule_, hidden_, round_);
   }
 
  private:
   StanceRule rule_;
   HiddenSupportRule hidden_;
+  RoundSideRule round_;
 };
 
 }  // namespace

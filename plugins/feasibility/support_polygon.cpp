@@ -23,6 +23,7 @@ class SupportPolygon final : public StabilityChecker {
         .range(0.0, 0.5);
     s.integer("min_contact_points", 10, "", "fewest model points in the contact band").range(3, 1000000);
     HiddenSupportRule::declare(s);
+    RoundSideRule::declare(s);
     return s;
   }
 
@@ -36,6 +37,7 @@ class SupportPolygon final : public StabilityChecker {
     rule_.min_margin = params.real("min_margin");
     rule_.point_name = "the centre of mass";
     hidden_ = HiddenSupportRule::read(params);
+    round_ = RoundSideRule::read(params);
     if (hidden_.use_footprint && hidden_.table_tolerance < rule_.band)
       throw ConfigError("table_tolerance", fmt(hidden_.table_tolerance) + " m is below contact_band " +
                                                fmt(rule_.band) +
@@ -47,12 +49,13 @@ class SupportPolygon final : public StabilityChecker {
                          const Eigen::Vector3d& centre_of_mass_W) override {
     if (auto why = unusableInput(model_W, obb)) return {false, 0.0, "cannot judge the stance: " + *why};
     const Eigen::Vector3d com_B = obb.T_W_B.inverse() * centre_of_mass_W;
-    return judgeStance(toBoxFrame(model_W, obb), obb, support, com_B, rule_, hidden_);
+    return judgeStance(toBoxFrame(model_W, obb), obb, support, com_B, rule_, hidden_, round_);
   }
 
  private:
   StanceRule rule_;
   HiddenSupportRule hidden_;
+  RoundSideRule round_;
 };
 
 }  // namespace

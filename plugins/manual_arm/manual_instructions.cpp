@@ -60,6 +60,11 @@ std::string supportChangeInstruction(const SupportChangeAction& action) {
   std::snprintf(box, sizeof box, "%.0f x %.0f x %.0f mm, yaw %.1f deg", obb.extents.x() * 1e3, obb.extents.y() * 1e3,
                 obb.extents.z() * 1e3, yaw + 0.0);
   const ObbSide a = action.task.approach, s = action.task.support;
+  if (action.task.tip)
+    return "support change " + action.task.name() + ": the object's box is centred at " + millimetres(c) + ", " + box +
+           "; push its " + toString(a) + " side (the face centred at " + millimetres(faceCentre(a)) + ", facing " +
+           direction(R * sideNormal(a)) + ", green in the picture) near its top until the object tips over onto its " +
+           toString(s) + " side (red in the picture)";
   return "support change " + action.task.name() + ": the object's box is centred at " + millimetres(c) + ", " + box +
          "; grasp it from its " + toString(a) + " side (the face centred at " + millimetres(faceCentre(a)) +
          ", facing " + direction(R * sideNormal(a)) + ", green in the picture), turn it over so that its " +

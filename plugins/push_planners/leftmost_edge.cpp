@@ -42,6 +42,8 @@
 #include <aom/arm.hpp>
 #include <aom/push_planner.hpp>
 
+#include "push_scale.hpp"
+
 namespace aom::plugins {
 namespace {
 
@@ -110,11 +112,16 @@ class LeftmostEdge final : public PushPlanner {
 
   static ParamSchema parameters() {
     ParamSchema s;
-    s.real("push_height", 0.06, "m", "height of the push point above the table (lowered to half the object's "
-                                     "height when above 80 % of it)").range(0.005, 0.5);
-    s.real("push_distance", 0.05, "m", "how far the gripper travels after contact").range(0.001, 0.3);
-    s.real("edge_inset", 0.02, "m", "push point's distance from the silhouette edge along the face, so the "
-                                    "paddle meets the face and not the corner").range(0.0, 0.2);
+    s.real("push_height", 0.0, "m", "height of the push point above the table (lowered to half the object's "
+                                    "height when above 80 % of it); 0: derived at each stance from its first view, "
+                                    "below 0.8 x the footprint's narrower half / 0.7 (the highest table friction "
+                                    "assumed) so that the push slides the object rather than tipping it, and at most "
+                                    "half its height").range(0.0, 0.5);
+    s.real("push_distance", 0.0, "m", "how far the gripper travels after contact; 0: derived at each stance, 0.4 "
+                                      "of the footprint's narrower side within 15-50 mm").range(0.0, 0.3);
+    s.real("edge_inset", 0.0, "m", "push point's distance from the silhouette edge along the face, so the "
+                                   "paddle meets the face and not the corner; 0: derived at each stance, 0.15 of "
+                                   "the footprint's narrower side within 5-20 mm").range(0.0, 0.2);
     s.real("left_fraction", 0.3, "", "a carried point stays while its image column lies within this left share "
                                      "of the object's image extent").range(0.01, 1.0);
     s.real("segment_fraction", 0.2, "", "left share of the image extent of the object's sides whose side points "
@@ -144,9 +151,9 @@ class LeftmostEdge final : public PushPlanner {
 
  protected:
   void onConfigure(const Params& params, Context& context) override {
-    push_height_ = params.real("push_height");
-    push_distance_ = params.real("push_distance");
-    edge_inset_ = params.real("edge_inset");
+    given_height_ = push_height_ = params.real("push_height");
+    given_distance_ = push_distance_ = params.real("push_distance");
+    given_inset_ = edge_inset_ = params.real("edge_inset");
     left_fraction_ = params.real("left_fraction");
     segment_fraction_ = params.real("segment_fraction");
     fit_tolerance_ = params.real("fit_tolerance");
@@ -172,6 +179,7 @@ class LeftmostEdge final : public PushPlanner {
     }
     out.put(anchor_loop_);
     out.put(last_shift_);
+    out.put(push_height_), out.put(push_distance_), out.put(edge_inset_);
   }
   void onRestoreState(StateReader& in) override {
     carried_.reset();
@@ -186,6 +194,7 @@ class LeftmostEdge final : public PushPlanner {
     }
     in.get(anchor_loop_);
     in.get(last_shift_);
+    in.get(push_height_), in.get(push_distance_), in.get(edge_inset_);
   }
 
   PushPlan doPlan(const RgbdFrame& frame, const PointCloud& object_W, const PushHistory& history) override {
@@ -203,6 +212,7 @@ class LeftmostEdge final : public PushPlanner {
     const ObjectView view = look(frame, object_W);
     const Segment face = fitLeftFace(frame, view);
     const Footprint footprint = footprintOf(view, face);
+    if (history.step == 0 || push_height_ <= 0.0) scaleToStance(view, footprint);  // > 0 once derived
     const std::string anchored = updateAnchor(footprint, history);
     PushPlan plan = methodPush(frame, view, face, footprint, history, previous, after_correction);
     // The drift this push would leave, assuming the object moves about as far as
@@ -222,6 +232,23 @@ class LeftmostEdge final : public PushPlanner {
   }
 
  private:
+  /// The push height, distance and inset for this stance: the config's, or
+  /// derived from its first view (push_scale.hpp); the derived ones are reported.
+  void scaleToStance(const ObjectView& view, const Footprint& footprint) {
+    StanceSize size;
+    size.top = view.top;
+    size.half_narrow = std::min(footprint.half[0], footprint.half[1]);
+    size.half_wide = std::max(footprint.half[0], footprint.half[1]);
+    const PushScale scale = derivePushScale(size, given_height_, given_distance_, given_inset_);
+    push_height_ = scale.height.value;
+    push_distance_ = scale.distance.value;
+    edge_inset_ = scale.inset.value;
+    const std::pair<const char*, const PushSetting*> settings[] = {
+        {"push_height", &scale.height}, {"push_distance", &scale.distance}, {"edge_inset", &scale.inset}};
+    for (const auto& [key, setting] : settings)
+      if (setting->derived) context().reportDerived(key, fixed(1000 * setting->value, 0) + " mm", setting->reason);
+  }
+
   /// The method's choice: the carried push while it works, else the left face anew.
   PushPlan methodPush(const RgbdFrame& frame, const ObjectView& view, const Segment& face, const Footprint& footprint,
                       const PushHistory& history, const std::optional<PushAction>& previous,
@@ -384,7 +411,7 @@ class LeftmostEdge final : public PushPlanner {
   /// 14 mm, shorter than a RANSAC sample must span), the band doubles until one fits.
   Segment fitLeftFace(const RgbdFrame& frame, const ObjectView& view) const {
     const std::vector<std::size_t> side = sidePoints(view);
-    if (side.size() < min_points_) noFace(side.size(), "points on the object's sides", view);
+    if (side.size() < min_points_) return outlineFace(frame, view, side.size(), "points on the object's sides");
     std::size_t found = 0;
     for (double fraction = segment_fraction_;; fraction = std::min(1.0, 2 * fraction)) {
       const std::vector<std::size_t> band = leftBand(view, side, fraction);
@@ -403,7 +430,58 @@ class LeftmostEdge final : public PushPlanner {
       }
       if (fraction >= 1.0) break;
     }
-    noFace(found, "points on one vertical face in any left band up to the whole width", view);
+    return outlineFace(frame, view, found, "points on one vertical face in any left band up to the whole width");
+  }
+
+  /// When the sides show too few points for a face (a flat object low in the
+  /// image: the cracker box lying after a tip showed 25), the left face is the
+  /// side of the top's outline (the points above half the height, their
+  /// principal axes and 1-99 % extents) that faces the camera and lies most to
+  /// the image's left.
+  Segment outlineFace(const RgbdFrame& frame, const ObjectView& view, std::size_t found, const char* what) const {
+    // Lower than 15 mm there is no side the fingers could push (their lowest push is 10 mm).
+    if (view.top < 0.015) noFace(found, what, view);
+    std::vector<Eigen::Vector2d> top;
+    for (const auto& p : view.points)
+      if (p.z() >= 0.5 * view.top) top.push_back(p.head<2>());
+    if (top.size() < min_points_) noFace(found, what, view);
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    for (const auto& q : top) mean += q / double(top.size());
+    Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
+    for (const auto& q : top) scatter += (q - mean) * (q - mean).transpose();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> solver(scatter);
+    const Eigen::Vector2d axes[2] = {solver.eigenvectors().col(0), solver.eigenvectors().col(1)};
+    double lo[2], hi[2];
+    for (int k = 0; k < 2; ++k) {
+      std::vector<double> along;
+      for (const auto& q : top) along.push_back((q - mean).dot(axes[k]));
+      lo[k] = quantile(along, 0.01), hi[k] = quantile(along, 0.99);
+    }
+    std::optional<Segment> best;
+    double best_column = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < 2; ++k)
+      for (const double sign : {1.0, -1.0}) {
+        const int o = 1 - k;
+        Segment side;
+        side.normal = sign * axes[k];
+        side.along = axes[o];
+        side.centre = mean + (sign > 0 ? hi[k] : lo[k]) * axes[k] + 0.5 * (lo[o] + hi[o]) * axes[o];
+        if (side.normal.dot(view.camera_W.head<2>() - side.centre) <= 0.0) continue;  // faces away
+        const double half = 0.5 * (hi[o] - lo[o]);
+        const auto at = [&](double t) {
+          const Eigen::Vector2d xy = side.centre + t * side.along;
+          return column(frame, Eigen::Vector3d(xy.x(), xy.y(), 0.5 * view.top));
+        };
+        const bool minus_is_left = at(-half) <= at(half);
+        side.left_end = minus_is_left ? -half : half;
+        side.right_end = -side.left_end;
+        side.inliers = top.size();
+        if (const double c = std::min(at(-half), at(half)); c < best_column) best_column = c, best = side;
+      }
+    if (!best) noFace(found, what, view);
+    log().debug("no vertical face fits at the left edge (" + std::to_string(found) + " " + what +
+                "); the left side of the top's outline stands in");
+    return *best;
   }
 
   [[noreturn]] void noFace(std::size_t found, const char* what, const ObjectView& view) const {
@@ -708,7 +786,9 @@ class LeftmostEdge final : public PushPlanner {
     return (column(frame, p) - view.left) / width;
   }
 
-  double push_height_ = 0.06, push_distance_ = 0.05, edge_inset_ = 0.02, left_fraction_ = 0.3;
+  double given_height_ = 0.0, given_distance_ = 0.0, given_inset_ = 0.0;  // the config's; 0: derived
+  double push_height_ = 0.0, push_distance_ = 0.0, edge_inset_ = 0.0;    // this stance's (scaleToStance)
+  double left_fraction_ = 0.3;
   double segment_fraction_ = 0.2, fit_tolerance_ = 0.004, surface_tolerance_ = 0.01, min_rotation_rad_ = 5 * kDeg;
   double max_drift_ = 0.03, min_lever_ratio_ = 0.6;
   bool try_alternatives_ = true;

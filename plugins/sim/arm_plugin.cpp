@@ -91,8 +91,13 @@ class SimArm final : public Arm, private MotionCostModel {
       std::normal_distribution<double> offset(0.0, push_noise_);
       action.contact_W += Eigen::Vector3d(offset(rng_), offset(rng_), 0.0);
     }
-    const std::vector<Waypoint> plan = pushPlan(action);
-    if (const MotionEstimate reach = estimatePath(plan); !reach.reachable) return failure(reach.reason);
+    if (std::string problem = executePush(pushPlan(action), 1.0, false); !problem.empty()) return failure(problem);
+    return {true, "pushed", world_->physics().time(), Pose3::Identity()};
+  }
+
+  /// Runs a push plan and lets the scene settle; "" or the named failure.
+  std::string executePush(const std::vector<Waypoint>& plan, double settle_s, bool support_change) {
+    if (const MotionEstimate reach = estimatePath(plan); !reach.reachable) return reach.reason;
     {  // which of the tilts pushPlan() chose (debug log); plan[1] is 'before contact'
       const double tilt = std::acos(std::clamp(-plan[1].T_W_G.linear()(2, 2), -1.0, 1.0)) * 180 / M_PI;
       std::ostringstream line;
@@ -105,25 +110,33 @@ class SimArm final : public Arm, private MotionCostModel {
     FeltMotion during_push;
     for (const Waypoint& w : plan) {
       const MotionReport report = physics.moveGripper(w.T_W_G, speed_ * w.speed_scale, angular_speed_);
-      if (report.unstable) return failure("physics unstable during '" + std::string(w.name) + "'");
+      if (report.unstable) return "physics unstable during '" + std::string(w.name) + "'";
       trace(w.name, report);
       if (&w == &plan.front()) {
         if (std::string problem = descentProblem({report.touched_object, false}, w.name, w.T_W_G.translation().z());
             !problem.empty())
-          return failure(problem);
+          return problem;
       } else {
         during_push.contact |= report.touched_object;
       }
     }
-    physics.settle(1.0);
+    physics.settle(settle_s);
     trace("settled");
-    world_->afterArmAction(false);
+    world_->afterArmAction(support_change);
     // Whether the object turned, slid, tipped or left the table is the camera's call.
-    if (std::string problem = pushProblem(during_push.contact, "the gripper"); !problem.empty()) return failure(problem);
-    return {true, "pushed", physics.time(), Pose3::Identity()};
+    return pushProblem(during_push.contact, "the gripper");
+  }
+
+  /// A tip: the push near the top of S1; which side ended down is the camera's call.
+  ActionResult tipOver(const SupportChangeAction& action) {
+    const TipPlan tip = tipPlan(action);
+    if (!tip.problem.empty()) return failure(tip.problem);
+    if (std::string problem = executePush(pushPlan(tip.push), 2.0, true); !problem.empty()) return failure(problem);
+    return {true, "support changed: " + action.task.name(), world_->physics().time(), tip.intended};
   }
 
   ActionResult doChangeSupport(const SupportChangeAction& action) override {
+    if (action.task.tip) return tipOver(action);
     const std::vector<GraspPlan> steps = supportChangeSteps(action);
     if (!steps.front().problem.empty()) return failure(steps.front().problem);
     for (const GraspPlan& step : steps)
@@ -143,8 +156,21 @@ class SimArm final : public Arm, private MotionCostModel {
  private:
   // --- support changes -----------------------------------------------------
 
+  /// The steps with the hand as planned, or turned half a turn about its
+  /// approach when the WAM reaches only that.
   std::vector<GraspPlan> supportChangeSteps(const SupportChangeAction& action) const {
-    return sim::supportChangeSteps(action, planSettings());
+    PlanSettings settings = planSettings();
+    std::vector<GraspPlan> steps = sim::supportChangeSteps(action, settings);
+    if (!steps.front().problem.empty() || reachable(steps)) return steps;
+    settings.flip_hand = true;
+    std::vector<GraspPlan> flipped = sim::supportChangeSteps(action, settings);
+    return flipped.front().problem.empty() && reachable(flipped) ? flipped : steps;
+  }
+
+  bool reachable(const std::vector<GraspPlan>& steps) const {
+    for (const GraspPlan& step : steps)
+      if (!estimatePath(allWaypoints(step)).reachable) return false;
+    return true;
   }
 
   /// Carries out one grasp-turn-place; "" on success, else the named failure.
@@ -227,6 +253,11 @@ class SimArm final : public Arm, private MotionCostModel {
 
   MotionEstimate estimatePush(const PushAction& action) const override { return estimatePath(pushPlan(action)); }
   MotionEstimate estimateSupportChange(const SupportChangeAction& action) const override {
+    if (action.task.tip) {
+      const TipPlan tip = tipPlan(action);
+      if (!tip.problem.empty()) return {false, 0.0, tip.problem};
+      return estimatePath(pushPlan(tip.push));
+    }
     const std::vector<GraspPlan> steps = supportChangeSteps(action);
     if (!steps.front().problem.empty()) return {false, 0.0, steps.front().problem};
     MotionEstimate total{true, 0.0, ""};

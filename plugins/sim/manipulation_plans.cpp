@@ -72,16 +72,21 @@ GraspPlan graspPlan(const SupportChangeAction& action, const PlanSettings& s) {
                    " m wide across the fingers; the gripper opens to " + std::to_string(s.max_opening) + " m";
     return plan;
   }
-  const Eigen::Vector3d n1 = R_W_B * n1_B, closing = R_W_B.col(closing_axis);
+  const Eigen::Vector3d n1 = R_W_B * n1_B, closing = (s.flip_hand ? -1.0 : 1.0) * R_W_B.col(closing_axis);
   plan.support_normal_W = R_W_B * n2_B;
   plan.open_width = std::min(s.max_opening, obb.extents[closing_axis] + 0.04);
 
-  // Finger tips reach into the object from the approach side, by up to 70 % of the finger.
+  // Finger tips reach into the object from the approach side, by up to 70 % of
+  // the finger and to 5 mm short of its far side: a 31 mm tuna can grasped from
+  // above only to its middle slipped out of 15 mm of finger when lifted.
   const double half_depth = obb.extents[approach_axis] / 2;
-  const double depth = std::min(0.7 * s.finger_length, half_depth);
+  const double depth = std::max(0.0, std::min(0.7 * s.finger_length, 2.0 * half_depth - 0.005));
   const Eigen::Vector3d g_B = n1_B * (half_depth - depth);
   Eigen::Vector3d g = obb.T_W_B * g_B;
-  g.z() = std::max(g.z(), s.finger_width / 2 + 0.005);
+  // The fingers' lowest edge stays 5 mm above the table: the tips from above,
+  // half a finger's width below the tool point from the side.
+  const double sideways = std::sqrt(std::max(0.0, 1.0 - n1.z() * n1.z()));
+  g.z() = std::max(g.z(), 0.005 + 0.5 * s.finger_width * sideways);
   const Eigen::Matrix3d R_grasp = gripperRotation(-n1, closing);
   plan.grasp = makePose(R_grasp, g);
   const Eigen::Vector3d pre = g + n1 * (0.06 + s.clearance);
@@ -158,6 +163,40 @@ ObbSide sideFacingUp(const Obb& obb) {
     if (z > best_z) best_z = z, best = static_cast<ObbSide>(i);
   }
   return best;
+}
+
+TipPlan tipPlan(const SupportChangeAction& action) {
+  TipPlan plan;
+  const Obb& obb = action.obb;
+  const Eigen::Matrix3d R = obb.T_W_B.linear();
+  const Eigen::Vector3d n1 = R * sideNormal(action.task.approach), n2 = R * sideNormal(action.task.support);
+  if (std::abs(n1.z()) > 0.2 || n1.dot(n2) > -0.99) {
+    plan.problem = "unreachable: a tip pushes a vertical side towards the opposite one; " + action.task.name() +
+                   " is not such a pair in this box";
+    return plan;
+  }
+  const Eigen::Vector3d dir = Eigen::Vector3d(-n1.x(), -n1.y(), 0.0).normalized();
+  double height = 0.0;
+  for (int i = 0; i < 3; ++i) height += std::abs(R(2, i)) * obb.extents[i];
+  const Eigen::Vector3d centre = obb.T_W_B.translation();
+  const double bottom = centre.z() - 0.5 * height;
+  const double half = 0.5 * obb.extents[int(action.task.approach) / 2];
+  plan.push.contact_W = centre - dir * half;
+  plan.push.contact_W.z() = bottom + SupportTask::kTipPushHeight * height;
+  plan.push.direction_W = dir;
+  // The contact travels about h tan(a) until the centre passes over the edge
+  // (a = atan(half / centre height)); a third more makes sure it falls.
+  const double h = SupportTask::kTipPushHeight * height;
+  plan.push.distance = std::min(0.2, 1.3 * h * half / (0.5 * height) + 0.01);
+  plan.push.object_top = bottom + height;
+  Eigen::Vector3d pivot = centre + dir * half;
+  pivot.z() = bottom;
+  const Eigen::Vector3d axis = dir.cross(-Eigen::Vector3d::UnitZ()).normalized();
+  Pose3 turn = Pose3::Identity();
+  turn.linear() = Eigen::AngleAxisd(M_PI / 2, axis).toRotationMatrix();
+  turn.translation() = pivot - turn.linear() * pivot;
+  plan.intended = turn;
+  return plan;
 }
 
 }  // namespace aom::sim

@@ -26,6 +26,9 @@ struct PlanSettings {
   double safe_height = 0.2;     ///< lowest height of free-space moves
   double slow_scale = 1.0 / 3;  ///< push speed / free-space speed
   Pose3 park = Pose3::Identity();
+  /// The hand turned half a turn about its approach axis: the same grasp for
+  /// the two symmetric fingers, another pose for the arm's joints to reach.
+  bool flip_hand = false;
 };
 
 /// The plan of a support change in the table frame, from the estimated OBB.
@@ -68,5 +71,15 @@ std::vector<Waypoint> allWaypoints(const GraspPlan& plan);
 Pose3 settledMotion(const GraspPlan& step);
 
 ObbSide sideFacingUp(const Obb& obb);
+
+/// A tip (SupportTask::tip): the push on S1 near its top, away from it, far
+/// enough that the OBB centre passes over the bottom edge on the S2 side, and
+/// the object's motion when it lands on S2 (a quarter turn about that edge).
+struct TipPlan {
+  PushAction push;
+  Pose3 intended = Pose3::Identity();
+  std::string problem;  ///< why there is no tip plan
+};
+TipPlan tipPlan(const SupportChangeAction& action);
 
 }  // namespace aom::sim

@@ -21,6 +21,8 @@ namespace aom::sim {
 
 namespace {
 
+constexpr const char* kNoTip = "unreachable: mjcf_arm changes the support by grasping only (tips are sim_arm's)";
+
 /// The robot hand's finger encoders and its load, as a wrist sensor reads them.
 class HandSensors final : public ArmSensors {
  public:
@@ -145,6 +147,7 @@ class MjcfArm final : public Arm, private MotionCostModel {
   }
 
   ActionResult doChangeSupport(const SupportChangeAction& action) override {
+    if (action.task.tip) return failure(kNoTip);
     if (!controller_->hasGripper()) return failure("unreachable: this arm has no gripper (gripper_actuators is empty)");
     const std::vector<GraspPlan> steps = supportChangeSteps(action, settings_);
     if (!steps.front().problem.empty()) return failure(steps.front().problem);
@@ -295,6 +298,7 @@ class MjcfArm final : public Arm, private MotionCostModel {
   }
 
   MotionEstimate estimateSupportChange(const SupportChangeAction& action) const override {
+    if (action.task.tip) return {false, 0.0, kNoTip};
     if (!controller_->hasGripper()) return {false, 0.0, "unreachable: this arm has no gripper (gripper_actuators is empty)"};
     const std::vector<GraspPlan> steps = supportChangeSteps(action, settings_);
     if (!steps.front().problem.empty()) return {false, 0.0, steps.front().problem};

@@ -37,7 +37,7 @@ class ProductScorer final : public TaskScorer {
       "pushability x path utility";
   static ParamSchema parameters() {
     ParamSchema s;
-    declareMinOverlap(s, 0.5);
+    declareMinOverlap(s, 0.3);
     s.real("cost_weight", 0.1, "1/cost", "c in the manipulation utility 1 / (1 + c * path cost)").atLeast(0.0);
     return s;
   }
@@ -58,7 +58,7 @@ class ProductScorer final : public TaskScorer {
   }
 
  private:
-  double min_overlap_ = 0.5;
+  double min_overlap_ = 0.3;
   double cost_weight_ = 0.1;
 };
 

@@ -9,6 +9,7 @@
 #include <iterator>
 
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include "aom/core/config.hpp"
 #include "test_support.hpp"
@@ -104,6 +105,45 @@ TEST_P(ShippedConfig, ValidatesWithExitZero) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Configs, ShippedConfig, ::testing::ValuesIn(corpusFiles("configs")),
+                         [](const auto& info) { return fs::path(info.param).stem().string(); });
+
+// An object config (one that names world.object, besides the default job)
+// describes the world only: the object, its mass, friction and start pose.
+// What depends on the object is derived at run time, never set per object.
+class ObjectConfig : public ::testing::TestWithParam<std::string> {};
+
+YAML::Node shippedConfig(const std::string& name) {
+  return YAML::LoadFile((fs::path(AOM_SOURCE_DIR) / "configs" / name).string());
+}
+
+/// configs/*.yaml that name world.object, besides the default job.
+std::vector<std::string> objectConfigs() {
+  std::vector<std::string> names;
+  for (const std::string& name : corpusFiles("configs")) {
+    const YAML::Node config = shippedConfig(name);
+    if (name != "default.yaml" && config["world"] && config["world"]["object"]) names.push_back(name);
+  }
+  return names;
+}
+
+TEST(ObjectConfigs, AreFound) { EXPECT_GE(objectConfigs().size(), 6u); }
+
+TEST_P(ObjectConfig, DescribesTheWorldOnly) {
+  const YAML::Node config = shippedConfig(GetParam());
+  for (const auto& entry : config) {
+    const std::string key = entry.first.as<std::string>();
+    EXPECT_TRUE(key == "extends" || key == "run" || key == "world" || key == "seed")
+        << GetParam() << " sets '" << key << "': an object config holds no algorithm setting";
+  }
+  for (const auto& entry : config["world"]) {
+    const std::string key = entry.first.as<std::string>();
+    EXPECT_TRUE(key == "object" || key == "mass" || key == "object_friction" || key == "table_friction" ||
+                key == "object_start")
+        << GetParam() << " sets world." << key << ": an object config describes only the object and its start";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Configs, ObjectConfig, ::testing::ValuesIn(objectConfigs()),
                          [](const auto& info) { return fs::path(info.param).stem().string(); });
 
 TEST(DefaultConfig, ValidatesAndFillsEveryDefault) {

@@ -1,5 +1,5 @@
 // Candidate support changes against analytic answers and the simulated milk
-// box: the 17 tasks and their rotations, the two task scorers' formulas,
+// box: the 17 tasks and 4 tips and their rotations, the two task scorers' formulas,
 // where the unseen surface lies after one loop and which change shows it,
 // a complete map (every Θ = 0) and bad inputs.
 #include <cmath>
@@ -31,12 +31,102 @@ const Eigen::Vector3d kMilkBox(0.128, 0.257, 0.119);
 
 // ---------------------------------------------------------------- tasks
 
-TEST(CandidateTasks, AreTheMethodsSeventeenInItsOrder) {
+TEST(CandidateTasks, AreTheMethodsSeventeenInItsOrderThenTheFourTips) {
   std::vector<std::string> names;
   for (const auto& task : planning::candidateTasks()) names.push_back(task.name());
-  const std::vector<std::string> expected = {"+X-X", "+X+Z", "-X+X", "-X+Z", "+Y-Y", "+Y+Z", "-Y+Y", "-Y+Z", "+Z+X",
-                                             "+Z-X", "+Z+Y", "+Z-Y", "+X+X", "-X-X", "+Y+Y", "-Y-Y", "+Z+Z"};
+  const std::vector<std::string> expected = {"+X-X", "+X+Z", "-X+X", "-X+Z", "+Y-Y", "+Y+Z", "-Y+Y", "-Y+Z",
+                                             "+Z+X", "+Z-X", "+Z+Y", "+Z-Y", "+X+X", "-X-X", "+Y+Y", "-Y-Y",
+                                             "+Z+Z", "tip+X-X", "tip-X+X", "tip+Y-Y", "tip-Y+Y"};
   EXPECT_EQ(names, expected);
+}
+
+/// The points of a box's four vertical faces (2 mm grid), standing on the table, centred at the origin.
+PointCloud boxWalls(const Eigen::Vector3d& size) {
+  PointCloud cloud;
+  for (double z = 0.0; z <= size.z(); z += 0.002)
+    for (double t = -0.5; t <= 0.5; t += 0.002 / std::max(size.x(), size.y())) {
+      cloud.xyz.emplace_back(float(0.5 * size.x()), float(t * size.y()), float(z));
+      cloud.xyz.emplace_back(float(-0.5 * size.x()), float(t * size.y()), float(z));
+      cloud.xyz.emplace_back(float(t * size.x()), float(0.5 * size.y()), float(z));
+      cloud.xyz.emplace_back(float(t * size.x()), float(-0.5 * size.y()), float(z));
+    }
+  return cloud;
+}
+
+/// A scene of the box standing at `y` on the table's y axis, seen by a camera 0.8 m from the table
+/// origin at 35 deg elevation (the default job's); the model is the caller's.
+planning::PlanningScene standingScene(const PointCloud& model, const Eigen::Vector3d& size, double y = 0.0) {
+  planning::PlanningScene scene;
+  scene.model_W = &model;
+  scene.obb.T_W_B = Pose3::Identity();
+  scene.obb.T_W_B.translation() = Eigen::Vector3d(0, y, 0.5 * size.z());
+  scene.obb.extents = size;
+  const Eigen::Vector3d eye(0.0, -0.8 * std::cos(35 * kDeg), 0.8 * std::sin(35 * kDeg));
+  const Eigen::Vector3d forward = -eye.normalized(), right = forward.cross(Eigen::Vector3d::UnitZ()).normalized();
+  scene.T_W_camera.linear() << right, forward.cross(right), forward;  // x right, y down, z along the view
+  scene.T_W_camera.translation() = eye;
+  return scene;
+}
+
+// Pushed at 0.85 of its height, a box tips over the far edge when the centre
+// of mass lies within friction x push height of it (horizontally), else it
+// slides: d / h = (x / 2) / (0.85 z).
+TEST(TipFeasibility, ATallBoxTipsOverItsNarrowSideAndAFlatOneDoesNot) {
+  const planning::CandidateSettings settings;  // tip_friction 0.3
+  const Eigen::Vector3d tall(0.07, 0.2, 0.29), flat = kMilkBox;
+  const SupportTask tip_x{ObbSide::PosX, ObbSide::NegX, true}, tip_y{ObbSide::PosY, ObbSide::NegY, true};
+  const PointCloud tall_walls = boxWalls(tall), flat_walls = boxWalls(flat);
+  const planning::PlanningScene tall_scene = standingScene(tall_walls, tall), flat_scene = standingScene(flat_walls, flat);
+  const Feasibility narrow = planning::tipFeasibility(tall_scene, tip_x, Eigen::Vector3d(0, 0, 0.145), settings);
+  EXPECT_TRUE(narrow.feasible) << narrow.reason;
+  EXPECT_NEAR(narrow.score, 1.0 - (0.035 / (0.85 * 0.29)) / 0.3, 1e-6);
+  const Feasibility wide = planning::tipFeasibility(tall_scene, tip_y, Eigen::Vector3d(0, 0, 0.145), settings);
+  EXPECT_FALSE(wide.feasible) << "0.1 / 0.2465 = 0.41 needs more friction than 0.3";
+  EXPECT_NE(wide.reason.find("slides"), std::string::npos) << wide.reason;
+  const Feasibility milk = planning::tipFeasibility(flat_scene, tip_x, Eigen::Vector3d(0, 0, 0.0595), settings);
+  EXPECT_FALSE(milk.feasible) << milk.reason;
+  // A centre of mass nearer the edge it tips over makes a tip possible (the box
+  // stands 0.1 m nearer the camera so that it lands in view).
+  PointCloud near_walls = tall_walls;
+  for (auto& p : near_walls.xyz) p.y() -= 0.1f;
+  const Feasibility heavy_side = planning::tipFeasibility(standingScene(near_walls, tall, -0.1),
+                                                          {ObbSide::NegY, ObbSide::PosY, true},
+                                                          Eigen::Vector3d(0, -0.05, 0.145), settings);
+  EXPECT_TRUE(heavy_side.feasible) << "0.05 / 0.2465 = 0.20: " << heavy_side.reason;
+}
+
+// The camera looks along +y from y = -0.66 m, 0.46 m up: the tall box at
+// y = -0.12 m tipped towards it (onto -Y, its top falling 0.29 m towards the
+// lens) ends 65 deg below the horizon, past the image's lower edge (59.6 deg;
+// the middle of the image that a landing must keep to ends at 54.4 deg);
+// tipped away (onto +Y) it stays in view. Its points are left where they
+// stand: the check moves the box.
+TEST(TipFeasibility, RefusesATipThatWouldLandTheObjectOutOfTheCamerasView) {
+  const Eigen::Vector3d tall(0.2, 0.07, 0.29);
+  PointCloud walls = boxWalls(tall);
+  for (auto& p : walls.xyz) p.y() -= 0.12f;
+  const planning::PlanningScene scene = standingScene(walls, tall, -0.12);
+  const Eigen::Vector3d com(0, -0.12, 0.145);
+  const Feasibility towards = planning::tipFeasibility(scene, {ObbSide::PosY, ObbSide::NegY, true}, com, {});
+  EXPECT_FALSE(towards.feasible);
+  EXPECT_NE(towards.reason.find("outside the middle of the camera's 640 x 480 image"), std::string::npos) << towards.reason;
+  const Feasibility away = planning::tipFeasibility(scene, {ObbSide::NegY, ObbSide::PosY, true}, com, {});
+  EXPECT_TRUE(away.feasible) << away.reason;
+  // The motion puts the landing side down and keeps its bottom edge in place.
+  const Pose3 motion = planning::tipMotion(scene.obb, {ObbSide::NegY, ObbSide::PosY, true});
+  EXPECT_LT((motion.linear() * Eigen::Vector3d::UnitY() + Eigen::Vector3d::UnitZ()).norm(), 1e-12);
+  EXPECT_LT((motion * Eigen::Vector3d(0.1, -0.085, 0.0) - Eigen::Vector3d(0.1, -0.085, 0.0)).norm(), 1e-12);
+}
+
+TEST(TipFeasibility, NeedsSurfaceOnThePushedSideAtThePushHeight) {
+  const Eigen::Vector3d tall(0.07, 0.2, 0.29);
+  PointCloud low;
+  for (const auto& p : boxWalls(tall).xyz)
+    if (p.z() < 0.15) low.xyz.push_back(p);
+  const Feasibility f = planning::tipFeasibility(standingScene(low, tall), {ObbSide::PosX, ObbSide::NegX, true},
+                                                 Eigen::Vector3d(0, 0, 0.145), planning::CandidateSettings{});
+  EXPECT_FALSE(f.feasible);
+  EXPECT_NE(f.reason.find("no surface seen on +X"), std::string::npos) << f.reason;
 }
 
 // Every change turns about a horizontal axis across the approach and puts S2 down.
@@ -85,9 +175,9 @@ TEST(ProductScorer, IsTheProductOfTheFactors) {
 TEST(ProductScorer, TooLittleOverlapToRegisterGivesZero) {
   PluginHost host("task_scorer: {plugin: product}\n");
   TaskFactors f = feasibleFactors();
-  f.overlap_voxels = 999;  // 999 / 1999 < 0.5
+  f.overlap_voxels = 428;  // 428 / 1428 < 0.3
   EXPECT_EQ(host.get<TaskScorer>().score(f), 0.0);
-  f.overlap_voxels = 1001;
+  f.overlap_voxels = 430;  // 430 / 1430 > 0.3
   EXPECT_GT(host.get<TaskScorer>().score(f), 0.0);
 }
 
@@ -234,7 +324,7 @@ TEST_F(MilkBoxAfterOneLoop, TheChosenTaskBringsTheBottomIntoView) {
   const planning::PlanningPlugins plugins{&judges.get<GraspEvaluator>(), &judges.get<StabilityChecker>(),
                                           &judges.get<TaskScorer>(), sim.arm().motionCost()};
   const std::vector<CandidateEvaluation> candidates = planning::evaluateCandidates(scene(), plugins);
-  ASSERT_EQ(candidates.size(), 17u);
+  ASSERT_EQ(candidates.size(), 21u) << "the method's 17 and the 4 tips";
   for (const auto& c : candidates)
     std::cout << c.factors.task.name() << ": overlap " << c.hits.occupied << ", new " << c.hits.ocplane << ", grasp "
               << c.factors.grasp.score << ", stability " << c.factors.stability.score << ", reachable "

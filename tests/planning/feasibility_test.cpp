@@ -291,6 +291,46 @@ TEST(ObbCenter, RefusesTheFacesOfAnLBlockOntoWhichTheCentreDoesNotProject) {
     EXPECT_TRUE(host.get<StabilityChecker>().evaluate(l.model, l.obb, side, centre).feasible) << toString(side);
 }
 
+/// The soup can laid on its side: its axis along W x, lying on the table.
+Scene soupCanLying() {
+  const Scene upright = soupCan();
+  Scene s;
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  for (std::size_t i = 0; i < upright.model.size(); ++i)
+    add(s.model, R * (upright.model.xyz[i].cast<double>() - Eigen::Vector3d(0, 0, 0.051)) + Eigen::Vector3d(0, 0, 0.033),
+        R * upright.model.normals[i].cast<double>());
+  s.obb.extents = {0.102, 0.066, 0.066};
+  s.obb.T_W_B.translation() = Eigen::Vector3d(0, 0, 0.033);
+  return s;
+}
+
+// A can on its round side rolls when pushed: both checkers refuse that side
+// (points within 3 mm of the face span sqrt(2 r 3 mm) / sqrt(2 r 12 mm) = half
+// of those within 12 mm) and keep its flat ends; a box's faces are flat.
+TEST(StabilityCheckers, RefuseARoundSideAndKeepTheFlatOnes) {
+  for (const char* plugin : {"obb_center", "support_polygon"}) {
+    PluginHost host(stabilityConfig(plugin));
+    const Scene can = soupCanLying();
+    const Eigen::Vector3d centre = can.obb.T_W_B.translation();
+    for (ObbSide side : {ObbSide::PosY, ObbSide::NegY, ObbSide::PosZ}) {
+      const Feasibility f = host.get<StabilityChecker>().evaluate(can.model, can.obb, side, centre);
+      EXPECT_FALSE(f.feasible) << plugin << " " << toString(side);
+      EXPECT_TRUE(contains(f.reason, "is round: ")) << plugin << " " << toString(side) << ": " << f.reason;
+    }
+    for (ObbSide side : {ObbSide::PosX, ObbSide::NegX})
+      EXPECT_TRUE(host.get<StabilityChecker>().evaluate(can.model, can.obb, side, centre).feasible)
+          << plugin << " " << toString(side) << ": an end of the can";
+    const Scene box = boxOnTable({0.2, 0.3, 0.1});
+    for (int k = 0; k < 6; ++k) {
+      const auto side = static_cast<ObbSide>(k);
+      const Feasibility f = host.get<StabilityChecker>().evaluate(box.model, box.obb, side, box.obb.T_W_B.translation());
+      EXPECT_FALSE(contains(f.reason, "is round")) << plugin << " " << toString(side) << ": " << f.reason;
+    }
+    PluginHost off(stabilityConfig(plugin, "min_flat_share: 0"));
+    EXPECT_TRUE(off.get<StabilityChecker>().evaluate(can.model, can.obb, ObbSide::PosZ, centre).feasible) << plugin;
+  }
+}
+
 TEST(ObbCenter, RefusesATinyPatch) {
   PluginHost host(stabilityConfig("obb_center"));
   const Cone c = cone(false);  // the tip: a patch of radius ≈ 1.7 mm

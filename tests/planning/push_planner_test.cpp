@@ -7,7 +7,9 @@
 #include <atomic>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <memory>
@@ -65,6 +67,7 @@ class Host {
     return *instance;
   }
   PushPlanner& planner() const { return get<PushPlanner>(); }
+  const std::string& runDirectory() const { return run_directory_; }
   Pose3 objectPose() const { return GroundTruthAccess::of(get<World>())->objectPose(); }
 
  private:
@@ -76,7 +79,10 @@ class Host {
 
 // The method's rule alone: min_lever_ratio 0 keeps the left face even when it
 // is the box's short side (the default then pushes a long side; tested below).
-const std::string kPlanner = "push_planner: {plugin: leftmost_edge, min_lever_ratio: 0}\n";
+// The method's push scale (60 mm high, 50 mm far, 20 mm from the edge) as given values.
+const std::string kPlanner =
+    "push_planner: {plugin: leftmost_edge, min_lever_ratio: 0, push_height: 0.06, push_distance: 0.05, "
+    "edge_inset: 0.02}\n";
 
 /// plan() with a plugin's exception turned into a std::runtime_error: the
 /// plugin's own exception object dies with its library when the host unwinds.
@@ -197,7 +203,8 @@ TEST(LeftmostEdge, PushesALongSideNearTheLeftFaceWhenTheLeftFaceIsShort) {
   int short_left = 0;
   for (const double yaw : {-60.0, -25.0, 0.0, 30.0, 60.0, 90.0}) {
     const TruthFrame& f = milkBoxAt(yaw);
-    Host method(kPlanner), host("push_planner: {plugin: leftmost_edge}\n");
+    Host method(kPlanner), host("push_planner: {plugin: leftmost_edge, push_height: 0.06, push_distance: 0.05, "
+                                "edge_inset: 0.02}\n");
     const PushPlan left = planWith(method, f.frame, f.object_W, PushHistory{});
     const PushPlan plan = planWith(host, f.frame, f.object_W, PushHistory{});
     SCOPED_TRACE("yaw " + std::to_string(yaw) + " deg: " + plan.reason);
@@ -260,7 +267,8 @@ TruthFrame captureTruth(const Host& host) {
 
 TEST(LeftmostEdge, PlannedPushesTurnTheBoxAndTheCarriedPointStaysOnTheSameBodyPoint) {
   Host host("world: {plugin: mujoco_world, paper_sheets: 0}\narm: {plugin: sim_arm}\n"
-            "camera: {plugin: sim_kinect_v1}\npush_planner: {plugin: leftmost_edge, arm: arm, max_drift: 1.0}\n");
+            "camera: {plugin: sim_kinect_v1}\npush_planner: {plugin: leftmost_edge, arm: arm, max_drift: 1.0, "
+            "push_height: 0.06, push_distance: 0.05, edge_inset: 0.02}\n");
   TruthFrame before = captureTruth(host);
   PushPlan plan = planWith(host, before.frame, before.object_W, PushHistory{});
   expectOnTheLeftFace(before, plan, yawOf(before.T_W_O) / kDeg);
@@ -354,6 +362,38 @@ TEST(LeftmostEdge, LowersAPushHeightAboveTheObjectToHalfItsHeight) {
   EXPECT_NEAR(plan.action.contact_W.z(), kHalfZ, 0.003) << "half the 119 mm box";
   EXPECT_NE(plan.reason.find("push_height 0.200 m is above 80 % of the object's height"), std::string::npos)
       << plan.reason;
+}
+
+std::string readText(const fs::path& path) {
+  std::ifstream in(path);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// The box stands on its 128 x 257 mm face, 119 mm tall: 0.8 x 64 mm / 0.7 is
+// above half its height, which the push keeps to; 0.4 of 128 mm is above the
+// 50 mm cap; 0.15 of it is 19 mm.
+TEST(LeftmostEdge, DerivesThePushScaleFromTheFootprintAndWritesItToDerivedYaml) {
+  Host host("push_planner: {plugin: leftmost_edge}\n");
+  const TruthFrame& f = milkBoxAt(0.0);
+  const PushPlan plan = planWith(host, f.frame, f.object_W, PushHistory{});
+  EXPECT_NEAR(plan.action.contact_W.z(), kHalfZ, 0.002) << plan.reason;
+  EXPECT_NEAR(plan.action.distance, 0.05, 1e-12);
+  const std::string derived = readText(fs::path(host.runDirectory()) / "derived.yaml");
+  EXPECT_NE(derived.find("push_planner.push_height:"), std::string::npos) << derived;
+  EXPECT_NE(derived.find("value: 50 mm"), std::string::npos) << derived;
+  EXPECT_NE(derived.find("push_planner.edge_inset:"), std::string::npos) << derived;
+  EXPECT_NE(derived.find("value: 19 mm"), std::string::npos) << derived;
+  EXPECT_NE(derived.find("half its height"), std::string::npos) << derived;
+}
+
+TEST(LeftmostEdge, KeepsAGivenPushHeightAndDerivesOnlyTheRest) {
+  Host host("push_planner: {plugin: leftmost_edge, push_height: 0.04}\n");
+  const TruthFrame& f = milkBoxAt(0.0);
+  const PushPlan plan = planWith(host, f.frame, f.object_W, PushHistory{});
+  EXPECT_NEAR(plan.action.contact_W.z(), 0.04, 1e-9);
+  const std::string derived = readText(fs::path(host.runDirectory()) / "derived.yaml");
+  EXPECT_EQ(derived.find("push_height"), std::string::npos) << derived;
+  EXPECT_NE(derived.find("push_planner.push_distance:"), std::string::npos) << derived;
 }
 
 TEST(LeftmostEdge, CarriedByAKnownRotationTheTruePointIsKept) {

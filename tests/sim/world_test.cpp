@@ -401,7 +401,7 @@ double highestContactOfPush(double tilt_deg) {
   for (const auto& p : bottle.mesh.positions)
     if (p.z() < bottom + 0.002f) foot_O += p.cast<double>(), ++n;
   const Eigen::Vector3d axis_W = physics.objectPose() * (foot_O / n);
-  // From -y towards +y at 40 mm (spray_bottle.yaml), grazing the body 28 mm off the push line through its
+  // From -y towards +y at 40 mm (the push the spray bottle's own config once set), grazing the body 28 mm off the push line through its
   // axis and 40 mm on: this reproduces the 0.128 m contact of the spray_bottle runs' rocking pushes.
   constexpr double offset = 0.028;
   PushAction push;
@@ -425,7 +425,7 @@ double highestContactOfPush(double tilt_deg) {
 // the finger tips, and the palm (184 mm wide across the push) comes on; at 20 deg
 // its lower front edge, 21 mm behind the tips and 90 mm above them, reached the
 // body at 128 mm (in the runs too: it rocked 4-8 deg and was dragged back 30 mm
-// with the gripper). At 30 deg (spray_bottle.yaml) it stays clear.
+// with the gripper). At 30 deg (sim_arm's push_tilt_deg) it stays clear.
 TEST(SimArm, PushingTheTallRoundSprayBottleOffCentreOnlyTheFingerTipsTouchItAtThirtyDegrees) {
   const double at20 = highestContactOfPush(20.0), at30 = highestContactOfPush(30.0);
   std::cout << "highest contact: " << at20 << " m at 20 deg, " << at30 << " m at 30 deg\n";

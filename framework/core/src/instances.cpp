@@ -20,7 +20,7 @@ std::uint64_t instanceSeed(std::uint64_t run_seed, const std::string& id) {
 class InstanceSet::InstanceContext final : public Context {
  public:
   InstanceContext(const InstanceSet& owner, std::string id, std::string plugin, std::string kind, RunLog& log,
-                  std::string run_directory, std::uint64_t seed, TimingTotals& timings)
+                  std::string run_directory, std::uint64_t seed, TimingTotals& timings, DerivedSettings& derived)
       : owner_(owner),
         id_(std::move(id)),
         plugin_(std::move(plugin)),
@@ -28,7 +28,8 @@ class InstanceSet::InstanceContext final : public Context {
         logger_(log, id_),
         run_directory_(std::move(run_directory)),
         seed_(seed),
-        timings_(timings) {}
+        timings_(timings),
+        derived_(derived) {}
 
   const std::string& instanceId() const override { return id_; }
   const std::string& pluginName() const override { return plugin_; }
@@ -39,6 +40,9 @@ class InstanceSet::InstanceContext final : public Context {
     auto& entry = timings_.entries[{id_, std::string(operation)}];
     entry.calls += 1;
     entry.seconds += seconds;
+  }
+  void reportDerived(std::string_view key, std::string_view value, std::string_view reason) override {
+    derived_.report(id_, key, value, reason);
   }
 
  protected:
@@ -58,10 +62,12 @@ class InstanceSet::InstanceContext final : public Context {
   std::string run_directory_;
   std::uint64_t seed_;
   TimingTotals& timings_;
+  DerivedSettings& derived_;
 };
 
 InstanceSet::InstanceSet(const ResolvedConfig& config, const PluginRegistry& registry, RunLog& log,
-                         std::string run_directory) {
+                         std::string run_directory)
+    : derived_(log, run_directory.empty() ? std::string() : run_directory + "/derived.yaml") {
   // Instances arrive in dependency order: anything an instance refers to is
   // already configured when its own configure() runs.
   for (const auto& instance : config.instances) {
@@ -69,7 +75,7 @@ InstanceSet::InstanceSet(const ResolvedConfig& config, const PluginRegistry& reg
     Slot slot;
     slot.id = instance.id;
     slot.context = std::make_unique<InstanceContext>(*this, instance.id, entry.name, entry.kind, log, run_directory,
-                                                     instanceSeed(config.seed, instance.id), timings_);
+                                                     instanceSeed(config.seed, instance.id), timings_, derived_);
     const std::string what = "instance '" + instance.id + "' (plugin " + entry.name + " from " + entry.library.string() + ")";
     try {
       slot.plugin = registry.create(entry);

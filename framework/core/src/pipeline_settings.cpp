@@ -68,12 +68,17 @@ const ParamSchema& pipelineSchema() {
     s.real("max_height_ratio", 1.5, "",
            "pushability: height over the narrower footprint side on the new support; taller stances tip when pushed")
         .range(0.1, 100.0);
+    s.real("tip_friction", 0.3, "",
+           "tips (a push near the top that turns the object onto the opposite side): the table friction they rely "
+           "on; a tip whose centre of mass lies farther from its edge than this times the push height would slide "
+           "the object instead, and is infeasible")
+        .range(0.01, 2.0);
     s.integer("min_ocplane_voxels", 30, "", "the model is complete when fewer unseen-surface voxels remain").atLeast(0);
     s.real("complete_ocplane_fraction", 0.001, "",
            "... or when the unseen-surface voxels are at most this share of the map's voxels")
         .range(0.0, 1.0);
     s.integer("max_loops", 4, "", "rotation loops at most, the first included").range(1, 50);
-    s.integer("max_support_change_attempts", 3, "", "next-best tasks tried when a support change fails").range(1, 17);
+    s.integer("max_support_change_attempts", 3, "", "next-best tasks tried when a support change fails").range(1, 21);
     return s;
   }();
   return schema;

@@ -86,6 +86,7 @@ struct LoopInProgress {
   Capture latest;  ///< what the camera saw last: what the planner plans on
   PushHistory history;
   int failed = 0;  ///< failed pushes in a row
+  int stance_start = 0;  ///< record.pushes when the stance this loop turns began (a tip restarts the loop)
 };
 
 class Pipeline::Impl {
@@ -140,6 +141,8 @@ class Pipeline::Impl {
           checkpoint();
         }
         turn(*current_);
+        camera_pose_ = current_->latest.rgbd.T_W_C;
+        camera_intrinsics_ = current_->latest.rgbd.intrinsics;
         LoopRecord record = std::move(current_->record);
         current_.reset();
         closeLoop(record);
@@ -163,12 +166,28 @@ class Pipeline::Impl {
         checkpoint();
       } catch (const Error& error) {
         result_.stop_reason = "stopped in loop " + std::to_string(loop_ + 1) + ": " + error.what();
+        keepFramesOfFirstLoop();
         log_.error(result_.stop_reason + " (the partial model is kept)");
         break;
       }
     }
     stopped_ = true;
     checkpoint();
+  }
+
+  /// A run that stops before its first loop is merged still has the frames
+  /// it kept: model.ply holds them (fused as registered so far), and the stop
+  /// reason says so. Later loops' frames are not merged unregistered.
+  void keepFramesOfFirstLoop() {
+    if (!model_M_.empty() || !current_ || current_->record.frames.empty()) return;
+    const LoopRecord& record = current_->record;
+    std::vector<PointCloud> clouds;
+    for (const auto& f : record.frames) clouds.push_back(perception::transformed(f.object_W, f.T_L_odometry));
+    model_M_ = perception::fuseVoxelGrid(clouds, s_.model_voxel);
+    result_.T_W_M = record.frames.back().T_L_odometry.inverse();
+    ++model_merges_;
+    result_.stop_reason += "; model.ply holds the " + std::to_string(record.frames.size()) +
+                           " frame(s) that loop kept (" + std::to_string(model_M_.size()) + " points)";
   }
 
   // ------------------------------------------------------------ inner loop
@@ -254,7 +273,7 @@ class Pipeline::Impl {
     while (std::abs(record.turned_deg) < s_.loop_degrees && record.pushes < s_.max_pushes_per_loop &&
            p.failed < s_.max_failed_pushes) {
       p.history.loop = loop;
-      p.history.step = record.pushes;
+      p.history.step = record.pushes - p.stance_start;
       PushPlan plan = p_.push_planner->plan(p.latest.rgbd, p.latest.segmentation.object_W, p.history);
       plan.action.object_top = objectTop(p.latest.segmentation.object_W, loop, record.pushes == 0);
       const auto push_start = Clock::now();
@@ -288,6 +307,10 @@ class Pipeline::Impl {
         p.history = {};
         p.history.last_failure = !pushed.success ? pushed.message : tipped ? verdict.note : "the frame after it did not register";
         const std::string where = "loop " + std::to_string(loop + 1) + ": ";
+        if (tipped && record.frames.size() < 3) {
+          restartLoop(p, std::move(current), verdict.note);
+          continue;
+        }
         if ((tipped || (!pushed.success && !registered)) && record.frames.size() >= 3) {
           log_.warn(where + (tipped ? "the camera sees that the push " + verdict.note
                                     : "push failed (" + pushed.message + ") and the object no longer registers to the "
@@ -322,6 +345,26 @@ class Pipeline::Impl {
       checkpoint();
     }
     if (record.frames.size() < 3) throw Error("the loop kept fewer than 3 frames; the object could not be turned");
+  }
+
+  /// The push tipped the object before the loop had 3 frames: it stands on
+  /// another side, which this loop turns from the view after the push (as
+  /// after a support change that landed elsewhere); the frames of the old
+  /// stance are dropped. The loop's push budget bounds how often this happens.
+  void restartLoop(LoopInProgress& p, Capture current, const std::string& note) {
+    LoopRecord& record = p.record;
+    log_.warn("loop " + std::to_string(record.loop + 1) + ": the camera sees that the push " + note +
+              "; the loop starts again from the side it stands on now (" + std::to_string(record.frames.size()) +
+              " frame(s) of the old stance dropped)");
+    record.frames.clear();
+    record.turned_deg = 0.0;
+    p.history = {};
+    p.failed = 0;
+    p.stance_start = record.pushes;
+    p.kept = std::move(current);
+    keep(record, frameOf(p.kept, record.loop, 0));
+    p.latest = p.kept;
+    checkpoint();
   }
 
   void keep(LoopRecord& record, FrameRecord frame) {
@@ -524,7 +567,9 @@ class Pipeline::Impl {
     scene.model_W = &model_W;
     scene.obb = record.obb;
     scene.map = &map;
+    scene.T_W_camera.linear() = camera_pose_.linear();  // the camera's view, for where a tip lands
     scene.T_W_camera.translation() = record.frames.back().camera_W;
+    scene.intrinsics = camera_intrinsics_;
     scene.quality = meanFitness(record);
     planning::CandidateSettings candidates = s_.candidates;
     candidates.expected_push_deg = std::clamp(std::abs(record.turned_deg) / std::max(1, int(record.frames.size()) - 1),
@@ -577,13 +622,10 @@ class Pipeline::Impl {
     return map;
   }
 
-  /// Tries the candidates by falling Θ until a support change is done and the
-  /// camera recognises the stance it left the object in.
+  /// Tries the candidates in attemptOrder() (grasps by falling Θ, then tips)
+  /// until a support change is done and the camera recognises the stance.
   ActionResult changeSupport(LoopRecord& record, Result& result) {
-    std::vector<std::size_t> order(record.candidates.size());
-    std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(),
-                     [&](std::size_t a, std::size_t b) { return record.candidates[a].theta > record.candidates[b].theta; });
+    const std::vector<std::size_t> order = planning::attemptOrder(record.candidates);
     ActionResult last;
     Obb obb = record.obb;                  // where the object stands now, as the camera last saw it
     Pose3 T_W_M = result.T_W_M;
@@ -696,7 +738,7 @@ class Pipeline::Impl {
       out.put(latest_is_kept);
       if (!latest_is_kept) codec::put(out, p.latest.rgbd), codec::put(out, p.latest.segmentation);
       codec::put(out, p.history);
-      out.put(p.failed);
+      out.put(p.failed), out.put(p.stance_start);
     }
     std::vector<std::string> appended = Outputs::appendedFiles();
     if (checkpoints_.host != nullptr)
@@ -740,7 +782,7 @@ class Pipeline::Impl {
       else
         codec::get(in, p.latest.rgbd), codec::get(in, p.latest.segmentation);
       codec::get(in, p.history);
-      in.get(p.failed);
+      in.get(p.failed), in.get(p.stance_start);
     }
     in.expectEnd();
     for (LoopRecord& loop : loops_)
@@ -770,6 +812,8 @@ class Pipeline::Impl {
   int loop_ = 0;                          ///< the loop being recorded, or the next one
   Pose3 prior_T_M_L_ = Pose3::Identity(); ///< expected pose of the next loop's frame in the model
   std::optional<LoopInProgress> current_;
+  Pose3 camera_pose_ = Pose3::Identity();  ///< of the last view of the loop just turned
+  Intrinsics camera_intrinsics_;
   std::optional<Capture> after_change_;   ///< the view that checked the last support change: the next loop's first frame
   std::map<std::string, double> phases_;  ///< framework time outside plugin calls, this process (Result::framework_seconds)
   bool stopped_ = false;                  ///< the loops are over; only the final model is left

@@ -34,6 +34,7 @@ Settings settingsFrom(const Params& p) {
   s.candidates.expected_push_deg = s.expected_push_deg;
   s.candidates.min_push_width = p.real("min_push_width");
   s.candidates.max_height_ratio = p.real("max_height_ratio");
+  s.candidates.tip_friction = p.real("tip_friction");
   s.termination.min_ocplane_voxels = p.integer("min_ocplane_voxels");
   s.termination.complete_ocplane_fraction = p.real("complete_ocplane_fraction");
   s.termination.max_loops = int(p.integer("max_loops"));

@@ -9,7 +9,7 @@
 
 namespace aom::pipeline::codec {
 
-constexpr std::uint32_t kCheckpointFormat = 3;  // 2: LoopRecord::inter_loop_levelled_mm; 3: quality loops written
+constexpr std::uint32_t kCheckpointFormat = 4;  // 2: LoopRecord::inter_loop_levelled_mm; 3: quality loops written; 4: the stance start of the loop in progress
 
 void put(StateWriter& out, const Pose3& pose);
 void get(StateReader& in, Pose3& pose);

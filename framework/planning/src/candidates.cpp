@@ -87,8 +87,83 @@ void requireScene(const PlanningScene& scene, const PlanningPlugins& plugins) {
 const std::vector<SupportTask>& candidateTasks() {
   static const std::vector<SupportTask> tasks = {
       {kPX, kNX}, {kPX, kPZ}, {kNX, kPX}, {kNX, kPZ}, {kPY, kNY}, {kPY, kPZ}, {kNY, kPY}, {kNY, kPZ}, {kPZ, kPX},
-      {kPZ, kNX}, {kPZ, kPY}, {kPZ, kNY}, {kPX, kPX}, {kNX, kNX}, {kPY, kPY}, {kNY, kNY}, {kPZ, kPZ}};
+      {kPZ, kNX}, {kPZ, kPY}, {kPZ, kNY}, {kPX, kPX}, {kNX, kNX}, {kPY, kPY}, {kNY, kNY}, {kPZ, kPZ},
+      {kPX, kNX, true}, {kNX, kPX, true}, {kPY, kNY, true}, {kNY, kPY, true}};
   return tasks;
+}
+
+Pose3 tipMotion(const Obb& obb, const SupportTask& task) {
+  const Eigen::Matrix3d R = obb.T_W_B.linear();
+  const Eigen::Vector3d n2 = R * sideNormal(task.support);
+  const Eigen::Vector3d dir = Eigen::Vector3d(n2.x(), n2.y(), 0.0).normalized();
+  double height = 0.0;
+  for (int i = 0; i < 3; ++i) height += std::abs(R(2, i)) * obb.extents[i];
+  Eigen::Vector3d pivot = obb.T_W_B.translation() + dir * (0.5 * obb.extents[axisOf(task.support)]);
+  pivot.z() -= 0.5 * height;
+  Pose3 turn = Pose3::Identity();
+  turn.linear() = Eigen::AngleAxisd(M_PI / 2, dir.cross(-Eigen::Vector3d::UnitZ()).normalized()).toRotationMatrix();
+  turn.translation() = pivot - turn.linear() * pivot;
+  return turn;
+}
+
+namespace {
+
+/// Why the box, moved by `motion`, would leave the middle of the camera's
+/// image (a tenth of its height from each edge: a tipped object slides on
+/// after it lands; the cracker box tipped towards the camera ended at the
+/// image's lower edge, its sides out of view); "" when every corner stays in.
+std::string outOfView(const Obb& obb, const Pose3& motion, const Pose3& T_W_camera, const Intrinsics& intrinsics) {
+  const Pose3 T_C_W = T_W_camera.inverse();
+  const double kMargin = 0.1 * intrinsics.height;
+  for (int i = 0; i < 8; ++i) {
+    const Eigen::Vector3d corner_B(i & 1 ? 0.5 : -0.5, i & 2 ? 0.5 : -0.5, i & 4 ? 0.5 : -0.5);
+    const Eigen::Vector3d p_C = T_C_W * (motion * (obb.T_W_B * corner_B.cwiseProduct(obb.extents)));
+    const Eigen::Vector2d px = p_C.z() > 1e-6 ? intrinsics.project(p_C) : Eigen::Vector2d(-1e9, -1e9);
+    if (px.x() < kMargin || px.y() < kMargin || px.x() > intrinsics.width - kMargin ||
+        px.y() > intrinsics.height - kMargin)
+      return "landed, a corner of its box would lie at pixel (" + std::to_string(int(std::lround(px.x()))) + ", " +
+             std::to_string(int(std::lround(px.y()))) + "), outside the middle of the camera's " +
+             std::to_string(intrinsics.width) + " x " + std::to_string(intrinsics.height) + " image";
+  }
+  return "";
+}
+
+}  // namespace
+
+Feasibility tipFeasibility(const PlanningScene& scene, const SupportTask& task, const Eigen::Vector3d& centre_of_mass_W,
+                           const CandidateSettings& settings) {
+  const PointCloud& model_W = *scene.model_W;
+  const Obb& obb = scene.obb;
+  const Eigen::Matrix3d R = obb.T_W_B.linear();
+  const Eigen::Vector3d n1 = R * sideNormal(task.approach), n2 = R * sideNormal(task.support);
+  const std::string S1 = toString(task.approach), S2 = toString(task.support);
+  if (std::abs(n2.z()) > 0.2 || n1.dot(n2) > -0.99)
+    return {false, 0.0, "a tip needs " + S2 + " to be a vertical side opposite " + S1};
+  double height = 0.0;
+  for (int i = 0; i < 3; ++i) height += std::abs(R(2, i)) * obb.extents[i];
+  const Eigen::Vector3d centre = obb.T_W_B.translation();
+  const double bottom = centre.z() - 0.5 * height, push_z = bottom + SupportTask::kTipPushHeight * height;
+  const double half = 0.5 * obb.extents[axisOf(task.support)];
+  const double lever = half - (centre_of_mass_W - centre).dot(n2);  // centre of mass to the edge it tips over
+  const double needed = lever / (push_z - bottom);
+  if (needed >= settings.tip_friction)
+    return {false, 0.0, "tipping onto " + S2 + " needs a table friction above " + std::to_string(needed) +
+                            " (centre of mass " + std::to_string(lever) + " m from the edge, pushed at " +
+                            std::to_string(push_z - bottom) + " m): below it the object slides; tip_friction assumes " +
+                            std::to_string(settings.tip_friction)};
+  // The finger needs surface on S1 at the push height.
+  std::size_t contact = 0;
+  const Eigen::Vector3d face = centre + n1 * (0.5 * obb.extents[axisOf(task.approach)]);
+  for (const auto& p : model_W.xyz)
+    if (std::abs((p.cast<double>() - face).dot(n1)) < 0.01 && std::abs(double(p.z()) - push_z) < 0.02) ++contact;
+  if (contact < 10)
+    return {false, 0.0, "no surface seen on " + S1 + " at the tip's push height " + std::to_string(push_z) + " m (" +
+                            std::to_string(contact) + " points within 10 mm of the side and 20 mm of that height)"};
+  if (const std::string out = outOfView(obb, tipMotion(obb, task), scene.T_W_camera, scene.intrinsics); !out.empty())
+    return {false, 0.0, "tipping onto " + S2 + ": " + out};
+  return {true, 1.0 - needed / settings.tip_friction,
+          "tips with a table friction above " + std::to_string(needed) + " (tip_friction " +
+              std::to_string(settings.tip_friction) + ")"};
 }
 
 int closingAxis(const SupportTask& task, const Eigen::Vector3d& extents) {
@@ -199,7 +274,8 @@ std::vector<CandidateEvaluation> evaluateCandidates(const PlanningScene& scene, 
     f.occupied_voxels_total = counts.occupied;
     f.ocplane_voxels_total = counts.ocplane;
     f.quality = scene.quality;
-    f.grasp = graspThrough(task.approach);
+    f.grasp = task.tip ? tipFeasibility(scene, task, centre_of_mass, settings)
+                       : graspThrough(task.approach);
     f.stability = standOn(task.support);
     f.pushability = pushability(scene.obb, task.support, settings);
     f.motion = plugins.motion ? plugins.motion->estimateSupportChange({task, scene.obb})
@@ -210,11 +286,20 @@ std::vector<CandidateEvaluation> evaluateCandidates(const PlanningScene& scene, 
   return result;
 }
 
-int bestCandidate(const std::vector<CandidateEvaluation>& candidates) {
-  int best = -1;
+std::vector<std::size_t> attemptOrder(const std::vector<CandidateEvaluation>& candidates) {
+  std::vector<std::size_t> order;
   for (std::size_t i = 0; i < candidates.size(); ++i)
-    if (candidates[i].theta > 0 && (best < 0 || candidates[i].theta > candidates[std::size_t(best)].theta)) best = int(i);
-  return best;
+    if (candidates[i].theta > 0) order.push_back(i);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    const bool tip_a = candidates[a].factors.task.tip, tip_b = candidates[b].factors.task.tip;
+    return tip_a != tip_b ? tip_b : candidates[a].theta > candidates[b].theta;
+  });
+  return order;
+}
+
+int bestCandidate(const std::vector<CandidateEvaluation>& candidates) {
+  const std::vector<std::size_t> order = attemptOrder(candidates);
+  return order.empty() ? -1 : int(order.front());
 }
 
 bool isComplete(const VoxelCounts& counts, const TerminationSettings& settings) {
@@ -256,6 +341,15 @@ void writeTasksCsvRows(std::ostream& out, int loop, const std::vector<CandidateE
     std::string notes;
     for (const std::string* reason : {&f.grasp.reason, &f.stability.reason, &f.pushability.reason, &f.motion.reason})
       if (!reason->empty()) notes += (notes.empty() ? "" : "; ") + *reason;
+    const bool feasible = f.grasp.feasible && f.stability.feasible && f.pushability.feasible && f.motion.reachable;
+    if (feasible && c.theta <= 0.0) {
+      const double seen = double(f.overlap_voxels + f.new_surface_voxels);
+      notes += std::string(notes.empty() ? "" : "; ") + "feasible, but the scorer gives 0: " +
+               (f.new_surface_voxels == 0 ? std::string("its views show no new surface")
+                                          : "its views overlap the model in " +
+                                                std::to_string(seen > 0 ? int(std::lround(100.0 * double(f.overlap_voxels) / seen)) : 0) +
+                                                " % of what they see (the scorer's min_overlap)");
+    }
     out << loop << ',' << f.task.name() << ',' << c.views << ',' << f.overlap_voxels << ',' << f.new_surface_voxels << ','
         << f.occupied_voxels_total << ',' << f.ocplane_voxels_total << ',' << f.quality << ',' << f.grasp.feasible << ','
         << f.grasp.score << ',' << f.stability.feasible << ',' << f.stability.score << ',' << f.pushability.feasible

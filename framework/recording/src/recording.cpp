@@ -413,6 +413,7 @@ std::string toJsonLine(const RecordedAction& a) {
     j["task"] = s.task.name();
     j["approach"] = toString(s.task.approach);
     j["support"] = toString(s.task.support);
+    if (s.task.tip) j["tip"] = true;
     j["obb"] = {{"T_W_B", rowMajor(s.obb.T_W_B)}, {"extents", {s.obb.extents.x(), s.obb.extents.y(), s.obb.extents.z()}}};
   }
   j["success"] = a.result.success;
@@ -526,7 +527,7 @@ std::vector<RecordedAction> readActions(const std::string& path) {
         if (!parsed) throw Error(where + key + ": expected one of +X, -X, +Y, -Y, +Z, -Z; got " + v.dump());
         return *parsed;
       };
-      a.support_change.task = {side("approach"), side("support")};
+      a.support_change.task = {side("approach"), side("support"), j.contains("tip") && j.at("tip") == true};
       const json& obb = r.need("obb");
       if (!obb.is_object() || !obb.contains("T_W_B") || !obb.contains("extents"))
         throw Error(where + "obb: expected {\"T_W_B\": [16 numbers], \"extents\": [3 numbers]}");
@@ -577,10 +578,13 @@ std::vector<RecordedEstimate> readEstimates(const std::string& path) {
     RecordedEstimate e;
     e.loop = int(r.integer("loop", 1)) - 1;
     const json& task = r.need("task");
-    const std::string name = task.is_string() ? task.get<std::string>() : "";
+    std::string name = task.is_string() ? task.get<std::string>() : "";
+    const bool tip = name.rfind("tip", 0) == 0;
+    if (tip) name = name.substr(3);
     const auto approach = parseObbSide(name.substr(0, 2)), support = parseObbSide(name.size() == 4 ? name.substr(2) : "");
-    if (!approach || !support) throw Error(where + "task: expected a support change like \"+Y+Z\"; got " + task.dump());
-    e.task = {*approach, *support};
+    if (!approach || !support)
+      throw Error(where + "task: expected a support change like \"+Y+Z\" or a tip like \"tip+X-X\"; got " + task.dump());
+    e.task = {*approach, *support, tip};
     const json& reachable = r.need("reachable");
     if (!reachable.is_boolean()) throw Error(where + "reachable: expected true or false; got " + reachable.dump());
     e.estimate.reachable = reachable.get<bool>();

@@ -42,6 +42,13 @@ class Context {
   virtual std::uint64_t seed() const = 0;
   /// Accumulates the time spent in one operation (for metrics.json).
   virtual void recordTiming(std::string_view operation, double seconds) = 0;
+  /// A setting this instance derived at run time from what it has seen,
+  /// because the config left it to be derived ("push_height", "15 mm",
+  /// "the footprint is 38 mm across: pushed higher it would tip"). The host
+  /// logs it when the value changes and keeps the latest value with its
+  /// reason in the run folder's derived.yaml. Round the value to what matters,
+  /// so that noise does not log a change at every call.
+  virtual void reportDerived(std::string_view key, std::string_view value, std::string_view reason) = 0;
 
   /// Another instance of the config, which must be of kind `Kind`.
   template <class Kind>

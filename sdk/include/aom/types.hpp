@@ -126,13 +126,18 @@ struct Obb {
 };
 
 /// A support change S1S2: grasp the object through side S1 (approach) and
-/// put it down so that side S2 faces the table.
+/// put it down so that side S2 faces the table. A tip (`tip`) grasps
+/// nothing: the arm pushes side S1 near its top, away from itself, until the
+/// object tips over its bottom edge onto S2, the side opposite S1.
 struct SupportTask {
+  /// A tip pushes S1 at this share of the object's height above its bottom.
+  static constexpr double kTipPushHeight = 0.85;
   ObbSide approach = ObbSide::PosX;
   ObbSide support = ObbSide::NegZ;
-  std::string name() const { return std::string(toString(approach)) + toString(support); }
+  bool tip = false;
+  std::string name() const { return std::string(tip ? "tip" : "") + toString(approach) + toString(support); }
   friend bool operator==(const SupportTask& a, const SupportTask& b) {
-    return a.approach == b.approach && a.support == b.support;
+    return a.approach == b.approach && a.support == b.support && a.tip == b.tip;
   }
 };
 

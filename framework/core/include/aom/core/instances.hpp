@@ -10,6 +10,7 @@
 #include <aom/plugin.hpp>
 
 #include "aom/core/config.hpp"
+#include "aom/core/derived_settings.hpp"
 #include "aom/core/run_log.hpp"
 
 namespace aom::core {
@@ -59,6 +60,9 @@ class InstanceSet {
   }
   std::vector<std::string> ids() const;
   const TimingTotals& timings() const { return timings_; }
+  /// What the instances derived at run time (Context::reportDerived); the
+  /// pipeline reports its own derived settings here too.
+  DerivedSettings& derived() { return derived_; }
 
   /// Every instance's Plugin::saveState, with its id, and the timings so far:
   /// what a checkpoint needs from the instances (`aom run --resume`).
@@ -74,8 +78,9 @@ class InstanceSet {
     std::unique_ptr<InstanceContext> context;
     std::shared_ptr<Plugin> plugin;  // declared after the context: destroyed before it
   };
-  std::vector<Slot> slots_;
   TimingTotals timings_;
+  DerivedSettings derived_;     // before the slots: instances report into it until destroyed
+  std::vector<Slot> slots_;
 };
 
 }  // namespace aom::core

@@ -1,5 +1,5 @@
 #pragma once
-// The 17 candidate support changes of the method, each scored from simulated
+// The 17 candidate support changes of the method and 4 tips, each scored from simulated
 // views of the voxel map (overlap and new surface) and the feasibility
 // plugins (grasp through S1, stability on S2), pushability on the new support
 // and the arm's path cost; and when to stop.
@@ -17,7 +17,9 @@
 namespace aom::planning {
 
 /// +X-X, +X+Z, -X+X, -X+Z, +Y-Y, +Y+Z, -Y+Y, -Y+Z, +Z+X, +Z-X, +Z+Y, +Z-Y,
-/// +X+X, -X-X, +Y+Y, -Y-Y, +Z+Z: the method's order.
+/// +X+X, -X-X, +Y+Y, -Y-Y, +Z+Z: the method's order; then the four tips
+/// tip+X-X, tip-X+X, tip+Y-Y, tip-Y+Y (SupportTask::tip), for objects the
+/// gripper cannot hold.
 const std::vector<SupportTask>& candidateTasks();
 
 /// Horizontal box axis (0 = x, 1 = y) the gripper closes along for a task:
@@ -45,7 +47,13 @@ struct CandidateSettings {
   /// max_height_ratio: this run has shown pushes turn the object at it (the
   /// mustard bottle stands at 2.9; lying on its edge, 1.6, was refused).
   double proven_height_ratio = 0.0;
+  /// Tips: the table friction the push relies on. A push at height h tips
+  /// the object over an edge at horizontal distance d from its centre of mass
+  /// only when d / h is below the friction; above it the object slides.
+  double tip_friction = 0.3;
 };
+
+
 
 /// Everything the candidates are evaluated from. The real camera's pose
 /// gives the distance and elevation of the virtual cameras.
@@ -57,6 +65,18 @@ struct PlanningScene {
   Intrinsics intrinsics;
   double quality = 1.0;                 ///< registration quality of the model so far, [0, 1]
 };
+
+/// The box's motion by a tip (task.tip): a quarter turn about its bottom edge
+/// on the S2 side, which puts S2 on the table.
+Pose3 tipMotion(const Obb& obb, const SupportTask& task);
+
+/// Whether a tip (task.tip) can turn the object onto task.support: the
+/// centre of mass close enough to the edge it tips over for tip_friction,
+/// model surface on S1 at the push height, and the landed box still within
+/// the camera's image. The score falls from 1 as d / h nears tip_friction.
+/// Used in place of the grasp factor.
+Feasibility tipFeasibility(const PlanningScene& scene, const SupportTask& task, const Eigen::Vector3d& centre_of_mass_W,
+                           const CandidateSettings& settings);
 
 /// The plugins that judge a candidate. `motion` may be null (no cost model:
 /// every change counts as reachable at cost 0).
@@ -79,7 +99,14 @@ struct CandidateEvaluation {
 std::vector<CandidateEvaluation> evaluateCandidates(const PlanningScene& scene, const PlanningPlugins& plugins,
                                                     const CandidateSettings& settings = {});
 
-/// Index of the largest Θ (the first of equals); -1 when every Θ is 0.
+/// The candidates with Θ > 0 in the order they are tried: the grasped ones
+/// by falling Θ (the first of equals first), then the tips by falling Θ. A
+/// tip is the fallback for objects the gripper cannot hold: it throws the
+/// object onto its new side, and a flat one tipped over showed its sides to
+/// the camera too little to be pushed round (the YCB cracker box).
+std::vector<std::size_t> attemptOrder(const std::vector<CandidateEvaluation>& candidates);
+
+/// The first of attemptOrder(); -1 when every Θ is 0.
 int bestCandidate(const std::vector<CandidateEvaluation>& candidates);
 
 /// The virtual cameras of one candidate, in the grid frame, and the table

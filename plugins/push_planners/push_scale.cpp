@@ -40,7 +40,7 @@ PushScale derivePushScale(const StanceSize& size, double given_height, double gi
     scale.height = {value, true,
                     seen + "; " + (tip <= half_top ? "below 0.8 x (narrower half footprint) / (table friction 0.7 at most) it slides, not tips"
                                                    : "half its height") +
-                        (value > std::min(tip, half_top) ? " (10 mm at least: the fingers' lowest reach)" : "")};
+                        (std::min(tip, half_top) < 0.01 ? " (10 mm at least: the fingers' lowest reach)" : "")};
   }
   if (given_distance > 0) {
     scale.distance = given(given_distance, "push_distance");

@@ -478,6 +478,21 @@ TEST(Termination, NamesWhichRuleStopped) {
   EXPECT_NE(planning::decideTermination({valid}, counts, 6).reason.find("max_loops"), std::string::npos);
   EXPECT_NE(planning::decideTermination({CandidateEvaluation{}}, counts, 1).reason.find("every Θ is 0"),
             std::string::npos);
+  // Why, from the candidates' own reasons: each counted under its first failing factor.
+  CandidateEvaluation wide, rolls, gated;
+  wide.factors.grasp = {false, 0.0, "0.211 m across the fingers; and more"};
+  rolls.factors.grasp = gated.factors.grasp = {true, 0.5, ""};
+  rolls.factors.stability = {false, 0.0, "+X is round"};
+  gated.factors.stability = gated.factors.pushability = {true, 1.0, ""};
+  gated.factors.motion = {true, 1.0, ""};
+  counts.occupied = 1500;  // of 1500 + 500 bounded surface voxels: 75 %
+  const std::string why = planning::decideTermination({wide, rolls, gated}, counts, 1).reason;
+  EXPECT_NE(why.find("the model holds 75 % of the surface the voxel map bounds"), std::string::npos) << why;
+  EXPECT_NE(why.find("of the 3 candidates, 1 fail the grasp (+X-Z: 0.211 m across the fingers), 1 fail the stance "
+                     "(+X-Z: +X is round), 1 fail the scorer"),
+            std::string::npos)
+      << why;
+  counts.occupied = 0;
   counts.ocplane = 3;
   EXPECT_NE(planning::decideTermination({valid}, counts, 1).reason.find("min_ocplane_voxels"), std::string::npos);
   counts.ocplane = 90;  // 0.09 % of the map

@@ -318,10 +318,38 @@ TerminationDecision decideTermination(const std::vector<CandidateEvaluation>& ca
   }
   if (loops_done >= settings.max_loops)
     return {true, "the loop limit is reached: " + std::to_string(loops_done) + " loops (max_loops)"};
-  if (bestCandidate(candidates) < 0)
+  if (bestCandidate(candidates) < 0) {
+    const double seen = double(counts.occupied) / double(std::max<std::int64_t>(1, counts.occupied + counts.ocplane));
     return {true, "no candidate support change is valid: every Θ is 0 (" + std::to_string(counts.ocplane) +
-                      " ocplane voxels stay unseen)"};
+                      " ocplane voxels stay unseen; the model holds " + std::to_string(int(std::lround(100 * seen))) +
+                      " % of the surface the voxel map bounds): " + whyNoCandidate(candidates)};
+  }
   return {false, ""};
+}
+
+std::string whyNoCandidate(const std::vector<CandidateEvaluation>& candidates) {
+  // Each candidate counts once, under the first factor that fails it, in the order Θ multiplies them.
+  const char* const names[] = {"the grasp", "the tip", "the stance", "pushability", "the arm's reach",
+                               "the scorer (overlap or new surface)"};
+  int count[6] = {0, 0, 0, 0, 0, 0};
+  std::string example[6];
+  for (const CandidateEvaluation& c : candidates) {
+    const TaskFactors& f = c.factors;
+    const int k = !f.grasp.feasible ? (f.task.tip ? 1 : 0)
+                  : !f.stability.feasible ? 2
+                  : !f.pushability.feasible ? 3
+                  : !f.motion.reachable ? 4
+                                        : 5;
+    const std::string& reason = k == 0 || k == 1 ? f.grasp.reason
+                                : k == 2         ? f.stability.reason
+                                : k == 3         ? f.pushability.reason
+                                                 : f.motion.reason;
+    if (count[k]++ == 0) example[k] = f.task.name() + ": " + (k == 5 ? std::string("Θ 0") : reason.substr(0, reason.find(';')));
+  }
+  std::string text = "of the " + std::to_string(candidates.size()) + " candidates";
+  for (int k = 0; k < 6; ++k)
+    if (count[k] > 0) text += ", " + std::to_string(count[k]) + " fail " + names[k] + " (" + example[k] + ")";
+  return text + "; tasks.csv has every reason";
 }
 
 void writeTasksCsvHeader(std::ostream& out) {

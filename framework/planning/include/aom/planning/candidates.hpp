@@ -106,6 +106,12 @@ std::vector<CandidateEvaluation> evaluateCandidates(const PlanningScene& scene, 
 /// the camera too little to be pushed round (the YCB cracker box).
 std::vector<std::size_t> attemptOrder(const std::vector<CandidateEvaluation>& candidates);
 
+/// Why no candidate is valid, from the planner's own reasons: how many fail
+/// each factor first (grasp or tip, stance, pushability, reach, the scorer's
+/// gate), each with one example ("of the 21 candidates, 9 fail the grasp
+/// (+X-X: 0.211 m across the fingers ...), ...").
+std::string whyNoCandidate(const std::vector<CandidateEvaluation>& candidates);
+
 /// The first of attemptOrder(); -1 when every Θ is 0.
 int bestCandidate(const std::vector<CandidateEvaluation>& candidates);
 

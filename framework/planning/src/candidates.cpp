@@ -92,12 +92,20 @@ const std::vector<SupportTask>& candidateTasks() {
   return tasks;
 }
 
+namespace {
+/// The box's extent along the table normal.
+double verticalExtent(const Obb& obb) {
+  double height = 0.0;
+  for (int i = 0; i < 3; ++i) height += std::abs(obb.T_W_B.linear()(2, i)) * obb.extents[i];
+  return height;
+}
+}  // namespace
+
 Pose3 tipMotion(const Obb& obb, const SupportTask& task) {
   const Eigen::Matrix3d R = obb.T_W_B.linear();
   const Eigen::Vector3d n2 = R * sideNormal(task.support);
   const Eigen::Vector3d dir = Eigen::Vector3d(n2.x(), n2.y(), 0.0).normalized();
-  double height = 0.0;
-  for (int i = 0; i < 3; ++i) height += std::abs(R(2, i)) * obb.extents[i];
+  const double height = verticalExtent(obb);
   Eigen::Vector3d pivot = obb.T_W_B.translation() + dir * (0.5 * obb.extents[axisOf(task.support)]);
   pivot.z() -= 0.5 * height;
   Pose3 turn = Pose3::Identity();
@@ -139,8 +147,7 @@ Feasibility tipFeasibility(const PlanningScene& scene, const SupportTask& task, 
   const std::string S1 = toString(task.approach), S2 = toString(task.support);
   if (std::abs(n2.z()) > 0.2 || n1.dot(n2) > -0.99)
     return {false, 0.0, "a tip needs " + S2 + " to be a vertical side opposite " + S1};
-  double height = 0.0;
-  for (int i = 0; i < 3; ++i) height += std::abs(R(2, i)) * obb.extents[i];
+  const double height = verticalExtent(obb);
   const Eigen::Vector3d centre = obb.T_W_B.translation();
   const double bottom = centre.z() - 0.5 * height, push_z = bottom + SupportTask::kTipPushHeight * height;
   const double half = 0.5 * obb.extents[axisOf(task.support)];

@@ -173,6 +173,19 @@ nlohmann::json runMetrics(const pipeline::Result& result, const core::TimingTota
   return m;
 }
 
+/// obb_model.json: the last loop's OBB in the model frame (model.ply's), which
+/// the report's viewer draws; obb.json keeps it in the table frame.
+void writeModelObb(const std::string& path, const Obb& obb_M) {
+  std::ofstream out(path);
+  const Eigen::Matrix4d T = obb_M.T_W_B.matrix();
+  out << "{\n  \"frame\": \"model frame (model.ply)\",\n  \"extents_m\": [" << obb_M.extents.x() << ", "
+      << obb_M.extents.y() << ", " << obb_M.extents.z() << "],\n  \"T_M_B\": [";
+  for (int r = 0; r < 4; ++r)
+    out << (r ? ", " : "") << "[" << T(r, 0) << ", " << T(r, 1) << ", " << T(r, 2) << ", " << T(r, 3) << "]";
+  out << "]\n}\n";
+  if (!out) throw Error("cannot write '" + path + "'; check that the run folder is writable");
+}
+
 }  // namespace
 
 int runModelling(const core::ResolvedConfig& config, core::InstanceSet& instances, core::RunLog& log,
@@ -243,6 +256,7 @@ int runModelling(const core::ResolvedConfig& config, core::InstanceSet& instance
     Obb obb_M = result.loops.back().obb;
     obb_M.T_W_B = result.T_W_M.inverse() * obb_M.T_W_B;
     report::writeModelViews(run_directory, result.model_M, obb_M);
+    writeModelObb((fs::path(run_directory) / "obb_model.json").string(), obb_M);
   }
   report::writeReportHtml(run_directory);
   std::string summary = std::string(result.complete ? "complete" : "incomplete") + " model of " +

@@ -30,6 +30,16 @@ double median(std::vector<double> values) {
   return values[values.size() / 2];
 }
 
+/// model_truth_distance.ply: each model.ply point's distance to the true
+/// surface, in model.ply's order (the report colours the viewer's points by it).
+void writePointDistances(const fs::path& path, const std::vector<float>& distance_mm) {
+  std::ofstream out(path, std::ios::binary);
+  out << "ply\nformat binary_little_endian 1.0\ncomment aom: distance of each model.ply point to the true surface\n"
+      << "element vertex " << distance_mm.size() << "\nproperty float distance_mm\nend_header\n";
+  out.write(reinterpret_cast<const char*>(distance_mm.data()), std::streamsize(distance_mm.size() * sizeof(float)));
+  if (!out) throw Error("cannot write '" + path.string() + "'; check that the run folder is writable");
+}
+
 }  // namespace
 
 void appendPoses(const std::string& path, const std::vector<FramePose>& poses) {
@@ -84,6 +94,7 @@ nlohmann::json evaluateAgainstTruth(const std::string& run_folder, const Triangl
   for (auto& v : mesh_M.vertices) v = (T_W_O0 * v.cast<double>()).cast<float>();
   const PointCloud model = evaluation::readPlyCloud((folder / "model.ply").string());
   const evaluation::SurfaceMetrics s = evaluation::compareToTruth(model, mesh_M);
+  writePointDistances(folder / "model_truth_distance.ply", s.point_distance_mm);
   m["accuracy_mm"] = s.accuracy_mean_mm;
   m["accuracy_p95_mm"] = s.accuracy_p95_mm;
   m["chamfer_mm"] = s.chamfer_mm;

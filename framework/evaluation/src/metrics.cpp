@@ -111,6 +111,9 @@ SurfaceMetrics compareToTruth(const PointCloud& model, const TriangleMesh& truth
   if (points.empty()) return m;
 
   const std::vector<double> accuracy = modelToSurfaceMm(points, trianglesOf(truth_mesh));
+  m.point_distance_mm.assign(model.size(), NAN);
+  for (std::size_t i = 0, k = 0; i < model.size(); ++i)
+    if (model.xyz[i].allFinite()) m.point_distance_mm[i] = float(accuracy[k++]);
   const std::vector<double> coverage = samplesToModelMm(samples, points);
   m.accuracy_mean_mm = mean(accuracy);
   m.accuracy_p95_mm = percentile(accuracy, 0.95);

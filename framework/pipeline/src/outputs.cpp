@@ -47,7 +47,7 @@ std::vector<double> counted(const std::vector<int>& counts) { return {counts.beg
 Outputs::Outputs(std::string run_directory) : directory_(std::move(run_directory)) {}
 
 std::vector<std::string> Outputs::appendedFiles() {
-  return {"loops.csv", "tasks.csv", "registration_quality.csv", "verdicts.csv"};
+  return {"loops.csv", "tasks.csv", "registration_quality.csv", "verdicts.csv", "steps.csv"};
 }
 
 std::string Outputs::path(const std::string& name) const { return (std::filesystem::path(directory_) / name).string(); }
@@ -94,6 +94,14 @@ void Outputs::writeVerdict(const ActionVerdict& v) const {
   if (header) out << "loop,action,verdict,fitness,tilt_deg,height_change_mm,yaw_deg,arm,note\n";
   out << v.loop + 1 << ',' << csvField(v.action) << ',' << csvField(v.verdict) << ',' << v.fitness << ',' << v.tilt_deg
       << ',' << v.height_change_mm << ',' << v.yaw_deg << ',' << csvField(v.arm) << ',' << csvField(v.note) << '\n';
+}
+
+void Outputs::writeStep(const StepRecord& s) const {
+  const bool header = !hasContent(path("steps.csv"));
+  std::ofstream out = openFor(path("steps.csv"), true);
+  if (header) out << "loop,push,verdict,kept,fitness,rmse_mm,keypoint_inliers,identity_guess\n";
+  out << s.loop + 1 << ',' << s.push << ',' << csvField(s.verdict) << ',' << s.kept << ',' << s.fitness << ','
+      << s.rmse_m * 1e3 << ',' << s.keypoint_inliers << ',' << s.identity_guess << '\n';
 }
 
 Outputs::RegistrationQuality Outputs::registrationQuality(const std::vector<PointCloud>& before,

@@ -302,6 +302,8 @@ class Pipeline::Impl {
       if (verdict.verdict == "not registered") verdict.note = registrationProblem(reg);
       outputs_.writeVerdict(verdict);
       const bool tipped = verdict.verdict == "tipped";
+      outputs_.writeStep({loop, record.pushes, verdict.verdict, pushed.success && registered && !tipped, reg.fitness,
+                          reg.inlier_rmse, guess.inliers, guess.fallback});
       if (!pushed.success || !registered || tipped) {
         ++p.failed;
         p.history = {};

@@ -35,6 +35,9 @@ struct SurfaceMetrics {
   double chamfer_mm = 0.0;
   std::size_t model_points = 0;
   std::size_t truth_samples = 0;
+  /// Each model point's distance to the true surface (mm), in the model's
+  /// point order; NaN for a point without finite coordinates.
+  std::vector<float> point_distance_mm;
 };
 
 /// Compares `model` with `truth_mesh`; both must be in the same frame (metres).

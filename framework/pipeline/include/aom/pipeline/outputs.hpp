@@ -1,7 +1,7 @@
 #pragma once
 // The run folder's files that come from the pipeline alone (no ground
 // truth): model.ply, mesh.ply, obb.json, loops.csv (the method's Table 1),
-// tasks.csv, registration_quality.csv with its pictures (Fig. 6), and the
+// tasks.csv, steps.csv (every push's registration), registration_quality.csv with its pictures (Fig. 6), and the
 // voxel map of every loop. Each is rewritten or appended as soon as its data
 // exists, so a run that fails half way leaves everything up to that point.
 #include <string>
@@ -20,6 +20,17 @@ struct LoopRecord;
 
 struct ActionVerdict;
 
+/// One push step: how the frame after the push registered (steps.csv).
+struct StepRecord {
+  int loop = 0;  ///< 0-based; written 1-based
+  int push = 0;  ///< the loop's push count, as verdicts.csv's "push N"
+  std::string verdict;
+  bool kept = false;
+  double fitness = 0, rmse_m = 0;
+  int keypoint_inliers = 0;
+  bool identity_guess = false;  ///< the features fell back to identity
+};
+
 class Outputs {
  public:
   explicit Outputs(std::string run_directory);
@@ -34,6 +45,7 @@ class Outputs {
   void writeLoopRow(const LoopRecord& loop) const;
   void writeTasks(int loop, const std::vector<planning::CandidateEvaluation>& candidates) const;
   void writeVerdict(const ActionVerdict& verdict) const;
+  void writeStep(const StepRecord& step) const;
   /// K = 100 mean distance and neighbours within 3 mm of the merged loop,
   /// before (chained pairwise poses) and after loop optimisation.
   struct RegistrationQuality {

@@ -56,6 +56,7 @@ add_executable(aom
   app/modelling_run.cpp
   app/run_evaluation.cpp
   app/sweep_command.cpp
+  app/report_command.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_config.cpp)
 target_include_directories(aom PRIVATE app)
 target_link_libraries(aom PRIVATE aom::framework aom_sweep aom_recording aom_pipeline aom_evaluation aom_report nlohmann_json::nlohmann_json CLI11::CLI11 opencv_core opencv_imgproc opencv_imgcodecs)

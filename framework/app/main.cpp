@@ -6,6 +6,7 @@
 #include <aom/version.hpp>
 
 #include "commands.hpp"
+#include "report_command.hpp"
 #ifdef AOM_HAVE_CALIBRATION
 #include "calibrate_command.hpp"
 #endif
@@ -78,6 +79,7 @@ int main(int argc, char** argv) {
   plugins->add_option("--plugin-path", plugin_paths, "also search this folder (repeatable)")->allow_extra_args(false);
 
   const aom::app::SweepCommand sweep(app);
+  const aom::app::ReportCommands reports(app);
 
 #ifdef AOM_HAVE_CALIBRATION
   aom::app::CalibrateOptions calibrate_options;
@@ -134,6 +136,7 @@ int main(int argc, char** argv) {
     if (*preview) return aom::app::simPreviewCommand(preview_options, preview_out, preview_pushes);
     if (*plugins) return aom::app::pluginsCommand(plugin_name, plugin_paths);
     if (sweep.selected()) return sweep.run();
+    if (reports.selected()) return reports.run();
 #ifdef AOM_HAVE_CALIBRATION
     if (*calibrate) {
       if (calibrate_options.config.config.empty() && calibrate_options.board_image.empty()) {

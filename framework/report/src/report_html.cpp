@@ -1,5 +1,7 @@
-// report.html: every table, figure and metric of a run folder on one page.
-// Pictures are linked by relative name, so the folder reads offline as a whole.
+// report.html: the summary first (did it work, how well, where did it fail),
+// then the plots, the 3-D model, the candidates and the tables; metrics.json
+// and the other files are linked, not dumped. Pictures are linked by
+// relative name, so the folder reads offline as a whole.
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -9,54 +11,15 @@
 #include <aom/errors.hpp>
 
 #include "aom/report/report.hpp"
+#include "html.hpp"
+#include "run_folder.hpp"
+#include "run_plots.hpp"
+#include "summary.hpp"
+#include "viewer.hpp"
 
 namespace aom::report {
 namespace {
 namespace fs = std::filesystem;
-
-std::string readText(const fs::path& path) {
-  std::ifstream in(path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-std::string escaped(const std::string& text) {
-  std::string out;
-  for (const char c : text) {
-    if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '&') out += "&amp;";
-    else out += c;
-  }
-  return out;
-}
-
-/// Splits one CSV line; quoted fields may hold commas.
-std::vector<std::string> csvFields(const std::string& line) {
-  std::vector<std::string> fields(1);
-  bool quoted = false;
-  for (const char c : line) {
-    if (c == '"') quoted = !quoted;
-    else if (c == ',' && !quoted) fields.emplace_back();
-    else fields.back() += c;
-  }
-  return fields;
-}
-
-void csvTable(std::ostream& html, const fs::path& path, const std::string& title) {
-  if (!fs::exists(path)) return;
-  html << "<h2>" << title << " <small>(" << path.filename().string() << ")</small></h2>\n<table>\n";
-  std::ifstream in(path);
-  bool header = true;
-  for (std::string line; std::getline(in, line);) {
-    html << "<tr>";
-    for (const auto& field : csvFields(line)) html << (header ? "<th>" : "<td>") << escaped(field) << (header ? "</th>" : "</td>");
-    html << "</tr>\n";
-    header = false;
-  }
-  html << "</table>\n";
-}
 
 std::vector<std::string> filesLike(const fs::path& folder, const std::string& prefix, const std::string& extension) {
   std::vector<std::string> names;
@@ -68,15 +31,14 @@ std::vector<std::string> filesLike(const fs::path& folder, const std::string& pr
   return names;
 }
 
-void pictures(std::ostream& html, const fs::path& folder, const std::string& prefix, const std::string& extension,
-              const std::string& title, int width) {
-  const auto names = filesLike(folder, prefix, extension);
-  if (names.empty()) return;
-  html << "<h2>" << title << "</h2>\n<div class=\"pictures\">\n";
-  for (const auto& name : names)
-    html << "<figure><img src=\"" << name << "\" width=\"" << width << "\"><figcaption>" << name
-         << "</figcaption></figure>\n";
-  html << "</div>\n";
+std::string pictures(const fs::path& folder, const std::string& prefix, int width) {
+  std::ostringstream html;
+  html << "<div class=pictures>";
+  for (const auto& name : filesLike(folder, prefix, ".png"))
+    html << "<figure><a href='" << escaped(name) << "'><img src='" << escaped(name) << "' width='" << width
+         << "' loading='lazy' alt='" << escaped(name) << "'></a><figcaption>" << escaped(name) << "</figcaption></figure>";
+  html << "</div>";
+  return html.str();
 }
 
 std::string lastLines(const fs::path& path, std::size_t count) {
@@ -88,27 +50,70 @@ std::string lastLines(const fs::path& path, std::size_t count) {
   return tail;
 }
 
+/// metrics.json's scalars (objects flattened with '.'), lists left to the file.
+void scalarRows(const nlohmann::json& j, const std::string& prefix, std::vector<std::vector<std::string>>& rows) {
+  for (const auto& [key, value] : j.items()) {
+    const std::string name = prefix.empty() ? key : prefix + "." + key;
+    if (value.is_object()) scalarRows(value, name, rows);
+    else if (value.is_array()) rows.push_back({"<td class=l>" + escaped(name) + "</td>", std::to_string(value.size()) + " items (in the file)"});
+    else if (value.is_number_float()) rows.push_back({"<td class=l>" + escaped(name) + "</td>", shown(value.get<double>(), 6)});
+    else rows.push_back({"<td class=l>" + escaped(name) + "</td>", "<td class=l>" + folded(value.is_string() ? value.get<std::string>() : value.dump(), 90) + "</td>"});
+  }
+}
+
+std::string metricsSection(const RunFolder& run) {
+  std::vector<std::vector<std::string>> rows;
+  scalarRows(run.metrics, "", rows);
+  return "<h2>Metrics <small>(<a href='metrics.json'>metrics.json</a>)</small></h2><details><summary>every scalar in "
+         "metrics.json (" + std::to_string(rows.size()) + ")</summary>" + htmlTable({"key", "value"}, rows) + "</details>\n";
+}
+
+std::string section(const std::string& title, const std::string& body, const std::string& id = "") {
+  return "<h2" + (id.empty() ? std::string() : " id='" + id + "'") + ">" + title + "</h2>\n" + body + "\n";
+}
+
+std::string plots(const std::string& body) { return "<div class=plots>" + body + "</div>"; }
+
+std::string tables(const RunFolder& run) {
+  std::ostringstream html;
+  if (!run.tasks.empty())
+    html << "<details><summary>Every candidate's factors (<a href='tasks.csv'>tasks.csv</a>, " << run.tasks.rows.size()
+         << " rows)</summary>" << scrollingTable(run.tasks) << "</details>";
+  if (!run.verdicts.empty())
+    html << "<details><summary>The camera's verdict on every action (<a href='verdicts.csv'>verdicts.csv</a>, "
+         << run.verdicts.rows.size() << " rows)</summary>" << scrollingTable(run.verdicts) << "</details>";
+  if (!run.loops.empty())
+    html << "<details><summary>loops.csv as written</summary>" << scrollingTable(run.loops) << "</details>";
+  return html.str();
+}
+
 }  // namespace
 
+std::string runReportHtml(const std::string& run_folder) {
+  const RunFolder run = readRunFolder(run_folder);
+  std::ostringstream html;
+  html << "<!DOCTYPE html>\n<html lang=en><head><meta charset='utf-8'><meta name=viewport content='width=device-width'>"
+       << "<title>aom run " << escaped(run.name) << "</title><style>" << pageStyle() << "</style></head><body>\n";
+  html << "<h1>aom run <code>" << escaped(run.name) << "</code></h1>\n";
+  html << "<div class=top>" << summaryCard(run) << viewerSection(run) << "</div>\n";
+  html << "<h3>Loops (the method's Table 1)</h3>" << loopsTable(run);
+  html << "<h3>Support changes</h3>" << supportChanges(run);
+  html << section("How the run went", plots(voxelPlots(run) + poseErrorPlots(run) + registrationPlots(run)), "plots");
+  html << section("Candidate support changes: Θ and its factors", thetaPlots(run), "candidates");
+  html << section("Registration quality before and after loop optimisation (Fig. 6)", plots(qualityHistograms(run)));
+  html << section("The model from the six sides of its OBB (Fig. 7/8)", pictures(run.path, "model_view_", 200));
+  html << section("Tables", tables(run));
+  html << metricsSection(run);
+  html << "<h2>End of the log <small>(<a href='aom.log'>aom.log</a>)</small></h2><details><summary>last 25 lines</summary><pre>"
+       << escaped(lastLines(run.path / "aom.log", 25)) << "</pre></details>\n</body></html>\n";
+  return html.str();
+}
+
 void writeReportHtml(const std::string& run_folder) {
-  const fs::path folder(run_folder);
-  std::ofstream html(folder / "report.html");
-  if (!html) throw Error("cannot write '" + (folder / "report.html").string() + "'; check that the run folder is writable");
-  html << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>aom run " << escaped(folder.filename().string())
-       << "</title>\n<style>body{font-family:sans-serif;margin:2em;max-width:1400px}table{border-collapse:collapse;"
-          "font-size:12px}td,th{border:1px solid #ccc;padding:2px 6px;text-align:right}th{background:#eee}"
-          "pre{background:#f6f6f6;padding:1em;overflow:auto;font-size:12px}.pictures{display:flex;flex-wrap:wrap;"
-          "gap:8px}figure{margin:0}figcaption{font-size:11px;color:#555}</style></head><body>\n";
-  html << "<h1>aom run: " << escaped(folder.filename().string()) << "</h1>\n";
-  html << "<p>Model: <a href=\"model.ply\">model.ply</a>" << (fs::exists(folder / "mesh.ply") ? ", <a href=\"mesh.ply\">mesh.ply</a>" : "")
-       << "; configuration: <a href=\"config.yaml\">config.yaml</a>; log: <a href=\"aom.log\">aom.log</a>.</p>\n";
-  if (fs::exists(folder / "metrics.json"))
-    html << "<h2>Metrics <small>(metrics.json)</small></h2>\n<pre>" << escaped(readText(folder / "metrics.json")) << "</pre>\n";
-  csvTable(html, folder / "loops.csv", "Loops: OBB, voxel map and its states (the method's Table 1)");
-  pictures(html, folder, "model_view_", ".png", "The model from the six sides of its OBB (Fig. 7/8)", 320);
-  pictures(html, folder, "quality_", ".svg", "Registration quality before and after loop optimisation (Fig. 6)", 520);
-  csvTable(html, folder / "tasks.csv", "Candidate support changes: factors and Θ");
-  html << "<h2>End of the log</h2>\n<pre>" << escaped(lastLines(folder / "aom.log", 25)) << "</pre>\n</body></html>\n";
+  const std::string page = runReportHtml(run_folder);
+  const fs::path path = fs::path(run_folder) / "report.html";
+  std::ofstream out(path, std::ios::binary);
+  if (!out || !(out << page)) throw Error("cannot write '" + path.string() + "'; check that the run folder is writable");
 }
 
 }  // namespace aom::report

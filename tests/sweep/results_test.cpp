@@ -183,7 +183,14 @@ TEST_F(HandMadeSweep, ReportIsSelfContainedWithAPlotPerMetricAndTheFailedCell) {
   EXPECT_EQ(plots, plan.metrics.size());
   EXPECT_EQ(html.find("<script"), std::string::npos);
   EXPECT_EQ(html.find("src="), std::string::npos);  // nothing fetched
-  EXPECT_EQ(html.find("href="), std::string::npos);
+  // Links only into the sweep's own folder: each finished cell's run report and each cell's log.
+  std::size_t reports = 0;
+  for (std::size_t at = html.find("href='"); at != std::string::npos; at = html.find("href='", at + 1)) {
+    const std::string target = html.substr(at + 6, html.find('\'', at + 6) - at - 6);
+    EXPECT_EQ(target.rfind("cells/", 0), 0u) << target;
+    reports += target.size() > 16 && target.compare(target.size() - 16, 16, "/run/report.html") == 0;
+  }
+  EXPECT_GT(reports, 0u);
   EXPECT_NE(html.find("better__can__s3"), std::string::npos);
   EXPECT_NE(html.find("last line, with a comma"), std::string::npos);  // the failed cell's log tail
 }

@@ -37,6 +37,9 @@ std::string shown(double value) {
 
 const char* colour(std::size_t i) { return kColours[i % (sizeof kColours / sizeof *kColours)]; }
 
+/// The cell's run report, relative to sweep_report.html (OUT/cells/ID/run/).
+std::string cellReportLink(const CellResult& cell) { return "cells/" + cell.cell->id + "/run/report.html"; }
+
 /// Axis ticks at 1, 2 or 5 times a power of ten.
 std::vector<double> niceTicks(double low, double high) {
   const double span = high - low;
@@ -118,17 +121,39 @@ void meanAndInterval(std::ostringstream& svg, const PlotLayout& p, double cx, co
         << c << "' stroke-width='1.5'/>";
 }
 
-/// Every run as a circle beside its variant's bar.
+bool inGroup(const CellResult& cell, const std::string& variant, const std::string& group) {
+  return cell.cell->variant == variant && (group == kAllObjects || cell.cell->object == group);
+}
+
+/// The runs' distribution as a box: quartiles (R type 7) and the median.
+void quartileBox(std::ostringstream& svg, const PlotLayout& p, double cx, const Collected& c, const std::string& metric,
+                 const std::string& variant, const std::string& group, const char* colour_text) {
+  std::vector<double> values;
+  for (const auto& cell : c.cells)
+    if (inGroup(cell, variant, group))
+      if (const auto value = cell.number(metric)) values.push_back(*value);
+  if (values.size() < 2) return;
+  const double q1 = quantile(values, 0.25), q2 = quantile(values, 0.5), q3 = quantile(values, 0.75);
+  svg << "<rect x='" << cx - 16 << "' y='" << p.y(q3) << "' width='32' height='" << std::max(0.5, p.y(q1) - p.y(q3))
+      << "' fill='" << colour_text << "' fill-opacity='0.13' stroke='" << colour_text << "' stroke-opacity='0.5'><title>"
+      << escape(variant) << ", " << escape(group == kAllObjects ? "all objects" : group) << ": quartiles " << shown(q1)
+      << ", " << shown(q2) << ", " << shown(q3) << " (" << values.size() << " runs)</title></rect><line x1='" << cx - 16
+      << "' x2='" << cx + 16 << "' y1='" << p.y(q2) << "' y2='" << p.y(q2) << "' stroke='" << colour_text
+      << "' stroke-dasharray='3 2'/>";
+}
+
+/// Every run as a circle beside its variant's bar, linked to the run's report.
 void runDots(std::ostringstream& svg, const PlotLayout& p, double cx, const Collected& c, const std::string& metric,
              const std::string& variant, const std::string& group, const char* colour_text) {
   std::size_t k = 0;
   for (const auto& cell : c.cells) {
-    if (cell.cell->variant != variant || (group != kAllObjects && cell.cell->object != group)) continue;
+    if (!inGroup(cell, variant, group)) continue;
     const auto value = cell.number(metric);
     if (!value) continue;
     const double jitter = (double(k++ % 5) - 2) * 1.75;  // fixed offsets: the page is reproducible
-    svg << "<circle cx='" << cx + 10 + jitter << "' cy='" << p.y(*value) << "' r='2.6' fill='none' stroke='"
-        << colour_text << "'><title>" << escape(cell.cell->id) << ": " << shown(*value) << "</title></circle>";
+    svg << "<a href='" << escape(cellReportLink(cell)) << "'><circle cx='" << cx + 10 + jitter << "' cy='"
+        << p.y(*value) << "' r='2.6' fill='#fff' stroke='" << colour_text << "'><title>" << escape(cell.cell->id)
+        << ": " << shown(*value) << " (click: its report)</title></circle></a>";
   }
 }
 
@@ -138,7 +163,9 @@ std::string metricPlot(const SweepPlan& plan, const Collected& c, const std::str
   std::vector<std::string> groups{kAllObjects};
   if (plan.objects.size() > 1) groups.insert(groups.end(), plan.objects.begin(), plan.objects.end());
   PlotLayout p;
-  p.group_w = p.slot * double(plan.variants.size());
+  std::size_t longest = 0;  // group labels must not run into each other
+  for (const auto& g : groups) longest = std::max(longest, (g == kAllObjects ? std::string("all objects") : g).size());
+  p.group_w = std::max(p.slot * double(plan.variants.size()), 6.6 * double(longest) + 6 - p.group_gap);
   p.width = p.left + double(groups.size()) * (p.group_w + p.group_gap) + 10;
   p.range = valueRange(metric, plan, c);
 
@@ -153,6 +180,7 @@ std::string metricPlot(const SweepPlan& plan, const Collected& c, const std::str
     for (std::size_t v = 0; v < plan.variants.size(); ++v) {
       const double cx = p.groupX(g) + p.slot * (double(v) + 0.5);
       const SummaryRow* row = findSummary(c, metric, plan.variants[v], groups[g]);
+      quartileBox(svg, p, cx, c, metric, plan.variants[v], groups[g], colour(v));
       if (row && row->n > 0) meanAndInterval(svg, p, cx, *row, colour(v));
       runDots(svg, p, cx, c, metric, plan.variants[v], groups[g], colour(v));
       if (row && row->runs > row->succeeded)
@@ -170,13 +198,14 @@ std::string legend(const SweepPlan& plan) {
   for (std::size_t v = 0; v < plan.variants.size(); ++v)
     out << "<span><i style='background:" << colour(v) << "'></i>" << escape(plan.variants[v])
         << (plan.variants[v] == plan.baseline ? " (baseline)" : "") << "</span>";
-  out << " &nbsp; bar: mean · whiskers: 95% bootstrap CI · circles: runs</p>";
+  out << " &nbsp; bar: mean · whiskers: 95% bootstrap CI · box: quartiles and median of the runs · circles: runs "
+         "(click one for its report)</p>";
   return out.str();
 }
 
 std::string comparisonTable(const Collected& c) {
   std::ostringstream out;
-  out << "<table><tr><th>metric</th><th>object</th><th>variant − baseline</th><th>pairs</th><th>baseline mean</th>"
+  out << "<div class=scroll><table><tr><th>metric</th><th>object</th><th>variant − baseline</th><th>pairs</th><th>baseline mean</th>"
          "<th>variant mean</th><th>mean difference</th><th>95% CI</th><th>Wilcoxon p</th></tr>";
   for (const auto& r : c.comparisons) {
     const bool significant = r.pairs > 0 && r.wilcoxon.p_value < 0.05;
@@ -186,20 +215,20 @@ std::string comparisonTable(const Collected& c) {
         << shown(r.ci_high) << "]</td><td" << (significant ? " class=sig" : "") << ">" << shown(r.wilcoxon.p_value)
         << (r.pairs > 0 && !r.wilcoxon.exact ? " (normal approx.)" : "") << "</td></tr>";
   }
-  out << "</table>";
+  out << "</table></div>";
   return out.str();
 }
 
 std::string summaryTable(const Collected& c) {
   std::ostringstream out;
-  out << "<table><tr><th>metric</th><th>variant</th><th>object</th><th>success</th><th>n</th><th>mean</th><th>sd</th>"
+  out << "<div class=scroll><table><tr><th>metric</th><th>variant</th><th>object</th><th>success</th><th>n</th><th>mean</th><th>sd</th>"
          "<th>95% CI</th><th>median</th><th>min</th><th>max</th></tr>";
   for (const auto& r : c.summary)
     out << "<tr><td>" << escape(r.metric) << "</td><td>" << escape(r.variant) << "</td><td>" << escape(r.object)
         << "</td><td>" << r.succeeded << "/" << r.runs << "</td><td>" << r.n << "</td><td>" << shown(r.mean) << "</td><td>"
         << shown(r.sd) << "</td><td>[" << shown(r.ci_low) << ", " << shown(r.ci_high) << "]</td><td>" << shown(r.median)
         << "</td><td>" << shown(r.min) << "</td><td>" << shown(r.max) << "</td></tr>";
-  out << "</table>";
+  out << "</table></div>";
   return out.str();
 }
 
@@ -226,11 +255,14 @@ std::string failedCells(const Collected& c) {
 
 std::string cellTable(const SweepPlan& plan, const Collected& c) {
   std::ostringstream out;
-  out << "<table><tr><th>#</th><th>cell</th><th>status</th><th>wall</th>";
+  out << "<div class=scroll><table><tr><th>#</th><th>cell</th><th>status</th><th>wall</th>";
   for (const auto& m : plan.metrics) out << "<th>" << escape(m) << "</th>";
   out << "</tr>";
   for (const auto& cell : c.cells) {
-    out << "<tr><td>" << cell.cell->index << "</td><td>" << escape(cell.cell->id) << "</td><td"
+    const std::string id = cell.finished() ? "<a href='" + escape(cellReportLink(cell)) + "'>" + escape(cell.cell->id) + "</a>"
+                                           : escape(cell.cell->id);
+    out << "<tr><td>" << cell.cell->index << "</td><td>" << id << " <small><a href='cells/" << escape(cell.cell->id)
+        << "/cell.log'>log</a></small></td><td"
         << (cell.finished() ? "" : " class=bad") << ">" << toString(cell.status) << "</td><td>"
         << (cell.record && cell.record->wall_s > 0 ? shown(cell.record->wall_s) + " s" : "") << "</td>";
     for (const auto& m : plan.metrics) {
@@ -239,7 +271,37 @@ std::string cellTable(const SweepPlan& plan, const Collected& c) {
     }
     out << "</tr>";
   }
-  out << "</table>";
+  out << "</table></div>";
+  return out.str();
+}
+
+/// The first thing on the page: per variant, how many cells finished and each
+/// metric's mean with its 95 % interval over every object.
+std::string summaryCard(const SweepPlan& plan, const Collected& c) {
+  std::ostringstream out;
+  out << "<div class=card><p><b>" << c.ok << " of " << plan.cells.size() << " cells finished</b>"
+      << (c.failed + c.timed_out > 0 ? " · <span class=bad>" + std::to_string(c.failed + c.timed_out) +
+                                           " failed or timed out</span> (below: Cells that did not finish)"
+                                     : std::string())
+      << (c.not_finished > 0 ? " · " + std::to_string(c.not_finished) + " not finished yet" : std::string())
+      << "</p><div class=scroll><table><tr><th>variant</th><th>cells ok</th>";
+  for (const auto& m : plan.metrics) out << "<th>" << escape(m) << "<br><small>mean [95% CI]</small></th>";
+  out << "</tr>";
+  for (std::size_t v = 0; v < plan.variants.size(); ++v) {
+    const std::string& variant = plan.variants[v];
+    const SummaryRow* first = plan.metrics.empty() ? nullptr : findSummary(c, plan.metrics.front(), variant, kAllObjects);
+    out << "<tr><td><i style='display:inline-block;width:10px;height:10px;background:" << colour(v) << "'></i> "
+        << escape(variant) << (variant == plan.baseline ? " (baseline)" : "") << "</td><td>"
+        << (first ? std::to_string(first->succeeded) + "/" + std::to_string(first->runs) : "–") << "</td>";
+    for (const auto& m : plan.metrics) {
+      const SummaryRow* row = findSummary(c, m, variant, kAllObjects);
+      out << "<td>" << (row && row->n > 0 ? shown(row->mean) + " [" + shown(row->ci_low) + ", " + shown(row->ci_high) + "]" : "–")
+          << "</td>";
+    }
+    out << "</tr>";
+  }
+  out << "</table></div><p class=meta>per object: the plots below (one group per object, each run a circle linked to "
+         "its report) and the Summary table</p></div>";
   return out.str();
 }
 
@@ -251,7 +313,9 @@ const char* kStyle =
     ".meta{color:#555}.warn{color:#a40}.sig{font-weight:bold}.bad{color:#b00;font-weight:bold}"
     ".legend span{margin-right:14px}.legend i{display:inline-block;width:12px;height:12px;margin-right:4px;vertical-align:-1px}"
     ".plots{display:flex;flex-wrap:wrap;gap:8px 28px}"
-    "pre{background:#f7f7f7;padding:6px;overflow-x:auto;font-size:12px}";
+    "pre{background:#f7f7f7;padding:6px;overflow-x:auto;font-size:12px}.scroll{overflow-x:auto;max-width:100%}"
+    ".plots svg{max-width:100%;height:auto}.card{border:1px solid #ddd;border-radius:6px;padding:8px 14px;background:#fcfcfc}"
+    ".card td:first-child{font-weight:600}";
 
 }  // namespace
 
@@ -268,8 +332,9 @@ std::string sweepReportHtml(const SweepPlan& plan, const Collected& c) {
        << " objects · " << plan.cells.size() << " cells: " << c.ok << " ok, " << c.failed << " failed, " << c.timed_out
        << " timed out, " << c.not_finished << " not finished · revision " << escape(revision.empty() ? "unknown" : revision)
        << " · bootstrap " << plan.bootstrap.samples << " resamples, seed " << plan.bootstrap.seed << "</p>";
+  html << summaryCard(plan, c);
   for (const auto& w : c.warnings) html << "<p class=warn>" << escape(w) << "</p>";
-  html << "<h2>Metrics</h2>" << legend(plan) << "<div class=plots>";
+  html << "<h2>Metrics per object</h2>" << legend(plan) << "<div class=plots>";
   for (const auto& metric : plan.metrics)
     html << "<div>" << metricPlot(plan, c, metric) << "</div>";
   html << "</div>";

@@ -170,6 +170,11 @@ endif()
 # aom sweep: statistics, sweep files, runner, end to end, Slurm (labels sweep, slurm).
 add_subdirectory(sweep)
 
+# The report pages, `aom report` and `aom compare`, in headless Chromium too.
+if(TARGET aom_pipeline AND TARGET aom_sim)
+  add_subdirectory(report)
+endif()
+
 # Real data and real hardware (issue 8): the recording format, the replay
 # plugins, record and replay through `aom run`, the manual arm, calibration
 # and the live cameras' conversions (no hardware needed).

@@ -57,7 +57,21 @@ ReportCommands::ReportCommands(CLI::App& app) {
 
 int ReportCommands::run() const { return report_->parsed() ? report() : compare(); }
 
+/// Reads each folder's headline figures; a folder that is not a finished run
+/// is the command line's fault (exit 2), with the message saying why.
+static bool readAll(const std::vector<std::string>& folders, const char* command, std::vector<report::RunHeadlines>& runs) {
+  try {
+    for (const auto& folder : folders) runs.push_back(report::readHeadlines(folder));
+    return true;
+  } catch (const Error& error) {
+    std::cerr << "aom " << command << ": " << error.what() << "\n";
+    return false;
+  }
+}
+
 int ReportCommands::report() const {
+  std::vector<report::RunHeadlines> run;
+  if (!readAll({run_folder_}, "report", run)) return kExitInvalid;
   report::writeReportHtml(run_folder_);
   const fs::path page = fs::path(run_folder_) / "report.html";
   std::cout << "written " << page.string() << " (" << fs::file_size(page) << " bytes)\n";
@@ -65,14 +79,18 @@ int ReportCommands::report() const {
 }
 
 int ReportCommands::compare() const {
-  std::vector<report::RunHeadlines> runs;
-  for (const auto& folder : compared_) runs.push_back(report::readHeadlines(folder));
-  printSideBySide(runs);
   const fs::path out(compare_out_);
-  if (fs::is_directory(out))
-    throw Error("--out " + out.string() + " is a folder; give the page's file name, e.g. --out " +
-                (out / "compare.html").string());
   const fs::path page_folder = out.has_parent_path() ? out.parent_path() : fs::path(".");
+  if (fs::is_directory(out) || !fs::is_directory(page_folder)) {
+    std::cerr << "aom compare: --out " << out.string()
+              << (fs::is_directory(out) ? " is a folder; give the page's file name, e.g. --out " + (out / "compare.html").string()
+                                        : ": its folder " + page_folder.string() + " does not exist; create it or choose another")
+              << "\n";
+    return kExitInvalid;
+  }
+  std::vector<report::RunHeadlines> runs;
+  if (!readAll(compared_, "compare", runs)) return kExitInvalid;
+  printSideBySide(runs);
   const std::string page = report::compareReportHtml(compared_, page_folder.string());
   std::ofstream file(out, std::ios::binary);
   if (!file || !(file << page)) throw Error("cannot write '" + out.string() + "' (--out); check that its folder exists and is writable");

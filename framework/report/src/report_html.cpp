@@ -41,13 +41,23 @@ std::string pictures(const fs::path& folder, const std::string& prefix, int widt
   return html.str();
 }
 
-std::string lastLines(const fs::path& path, std::size_t count) {
-  std::vector<std::string> lines;
+/// The log's warnings and errors (the first `count`): where the run had
+/// trouble. Not its last lines: aom run logs on after writing the page, and
+/// `aom report` must give the same page from the folder.
+std::string logProblems(const fs::path& path, std::size_t count) {
   std::ifstream in(path);
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  std::string tail;
-  for (std::size_t i = lines.size() > count ? lines.size() - count : 0; i < lines.size(); ++i) tail += lines[i] + "\n";
-  return tail;
+  std::string shown_lines;
+  std::size_t found = 0;
+  for (std::string line; std::getline(in, line);) {
+    const std::size_t level = line.find(' ');
+    if (level == std::string::npos || (line.compare(level, 9, " warning ") != 0 && line.compare(level, 7, " error ") != 0))
+      continue;
+    if (++found <= count) shown_lines += line + "\n";
+  }
+  if (found == 0) return "<p class=meta>no warnings or errors in the log</p>";
+  return "<details><summary>" + std::to_string(found) + " warnings and errors" +
+         (found > count ? " (the first " + std::to_string(count) + ")" : std::string()) + "</summary><pre>" +
+         escaped(shown_lines) + "</pre></details>";
 }
 
 /// metrics.json's scalars (objects flattened with '.'), lists left to the file.
@@ -104,8 +114,8 @@ std::string runReportHtml(const std::string& run_folder) {
   html << section("The model from the six sides of its OBB (Fig. 7/8)", pictures(run.path, "model_view_", 200));
   html << section("Tables", tables(run));
   html << metricsSection(run);
-  html << "<h2>End of the log <small>(<a href='aom.log'>aom.log</a>)</small></h2><details><summary>last 25 lines</summary><pre>"
-       << escaped(lastLines(run.path / "aom.log", 25)) << "</pre></details>\n</body></html>\n";
+  html << "<h2>Warnings and errors in the log <small>(<a href='aom.log'>aom.log</a>)</small></h2>"
+       << logProblems(run.path / "aom.log", 60) << "\n</body></html>\n";
   return html.str();
 }
 

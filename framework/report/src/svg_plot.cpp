@@ -39,15 +39,23 @@ void header(std::ostringstream& svg, const Frame& f, const std::string& title) {
   svg << "<text x='4' y='14' " << kText << " font-weight='bold'>" << escaped(title) << "</text>";
 }
 
-void legend(std::ostringstream& svg, const Frame& f, const std::vector<std::string>& names,
-            const std::vector<std::string>& colours) {
+/// Legend entries left to right, on more lines when they do not fit; returns
+/// the lines used, so the plot starts below them.
+int legend(std::ostringstream* svg, const Frame& f, const std::vector<std::string>& names,
+           const std::vector<std::string>& colours) {
   double x = f.left;
+  int line = 0;
   for (std::size_t i = 0; i < names.size(); ++i) {
     if (names[i].empty()) continue;
-    svg << "<rect x='" << at(x) << "' y='20' width='10' height='10' fill='" << colours[i] << "'/><text x='" << at(x + 14)
-        << "' y='29' " << kText << ">" << escaped(names[i]) << "</text>";
-    x += 26 + 6.2 * double(names[i].size());
+    const double w = 26 + 6.2 * double(names[i].size());
+    if (x > f.left && x + w > f.width - f.right) x = f.left, ++line;
+    if (svg != nullptr)
+      *svg << "<rect x='" << at(x) << "' y='" << 20 + 14 * line << "' width='10' height='10' fill='" << colours[i]
+           << "'/><text x='" << at(x + 14) << "' y='" << 29 + 14 * line << "' " << kText << ">" << escaped(names[i])
+           << "</text>";
+    x += w;
   }
+  return line + 1;
 }
 
 void yAxis(std::ostringstream& svg, const Frame& f, const std::string& label) {
@@ -138,7 +146,8 @@ std::string svgPlot(const Plot& plot) {
   f.x_low = x_low, f.x_high = x_high, f.y_low = y_low, f.y_high = y_high + (y_high - y_low) * 0.06;
   std::vector<std::string> names, colours;
   for (const auto& s : plot.series) names.push_back(s.name), colours.push_back(s.colour);
-  legend(svg, f, names, colours);
+  f.top += 14 * (legend(nullptr, f, names, colours) - 1);
+  legend(&svg, f, names, colours);
   yAxis(svg, f, plot.y_label);
   xAxis(svg, f, plot.x_label, plot.integer_x);
   for (const auto& b : plot.boundaries)
@@ -162,7 +171,8 @@ std::string svgBars(const BarPlot& plot) {
   header(svg, f, plot.title);
   std::vector<std::string> colours;
   for (std::size_t i = 0; i < plot.series.size(); ++i) colours.push_back(seriesColour(i));
-  legend(svg, f, plot.series, colours);
+  f.top += 14 * (legend(nullptr, f, plot.series, colours) - 1);
+  legend(&svg, f, plot.series, colours);
   yAxis(svg, f, plot.y_label);
   const double plot_w = f.width - f.left - f.right;
   const double group_w = plot_w / double(std::max<std::size_t>(1, plot.groups.size()));

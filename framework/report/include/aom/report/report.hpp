@@ -17,7 +17,7 @@ void writeModelViews(const std::string& folder, const PointCloud& model, const O
 /// The run folder's report page from what the folder holds (metrics.json,
 /// loops.csv, tasks.csv, verdicts.csv, steps.csv, registration_quality.csv,
 /// model.ply, mesh.ply, obb_model.json, model_truth_distance.ply, the
-/// pictures, the log's last lines). The same folder gives the same bytes.
+/// pictures, the log's warnings and errors). The same folder gives the same bytes.
 /// Throws Error naming the file when the folder is not a finished run.
 std::string runReportHtml(const std::string& run_folder);
 

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package aom needs (build, tests, benchmarks, and the
-# libraries later stages use: MuJoCo, Embree, Ceres, KDL, OctoMap, Open3D).
+# libraries later stages use: MuJoCo, Embree, Ceres, KDL, OctoMap, Open3D;
+# npm for the report viewer's three.js, chromium for the report tests).
 # Skips what is present; safe to run twice. Always --no-install-recommends:
 # with recommends PCL pulls in systemd, udev and network daemons.
 set -euo pipefail
@@ -16,7 +17,15 @@ PACKAGES=(
   libceres-dev libembree-dev libopen3d-dev liboctomap-dev liborocos-kdl-dev libtbb-dev
   libfreenect-dev libopenni2-dev libopencv-contrib-dev
   slurm-wlm munge
+  chromium
 )
+# npm fetches three.js for the report's 3-D viewer at build time
+# (framework/report/web). Debian's nodejs and npm unless an npm is there
+# already (e.g. NodeSource's nodejs, which bundles npm and conflicts with
+# Debian's npm package). chromium (above) runs the report tests headless.
+if ! command -v npm >/dev/null; then
+  PACKAGES+=(nodejs npm)
+fi
 
 missing=()
 for pkg in "${PACKAGES[@]}"; do

@@ -17,9 +17,10 @@ foreach(plugin_target aom_sim aom_table_cluster aom_opencv_features aom_registra
   endif()
 endforeach()
 
-add_executable(aom_report_tests report_cli_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../integration/test_support.cpp)
+add_executable(aom_report_tests report_cli_test.cpp report_budget_test.cpp
+               ${CMAKE_CURRENT_SOURCE_DIR}/../integration/test_support.cpp)
 target_include_directories(aom_report_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../integration)
-target_link_libraries(aom_report_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(aom_report_tests PRIVATE aom_report aom_evaluation GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(aom_report_tests PRIVATE ${test_definitions} AOM_REPORT_FIXTURE_DIR="${report_fixture}")
 add_dependencies(aom_report_tests aom ${report_plugin_targets})
 gtest_discover_tests(aom_report_tests TEST_PREFIX "report." WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60

@@ -164,7 +164,7 @@ MEASURE = """JSON.stringify((() => {
   const r = canvas ? canvas.getBoundingClientRect() : null;
   const nav = performance.getEntriesByType('navigation')[0] || {};
   return {scrollWidth: document.documentElement.scrollWidth, innerWidth: window.innerWidth,
-          domReadyMs: nav.domContentLoadedEventEnd || 0, loadMs: nav.loadEventEnd || 0,
+          parsedMs: nav.domInteractive || 0, domReadyMs: nav.domContentLoadedEventEnd || 0, loadMs: nav.loadEventEnd || 0,
           title: document.title, text: document.body ? document.body.innerText.length : 0,
           canvas: r ? {x: r.x + window.scrollX, y: r.y + window.scrollY, width: r.width, height: r.height} : null};
 })())"""
@@ -247,9 +247,11 @@ def check_page(browser, page, want_viewer, width, height, shots, screens=0):
                     f.write(canvas_png)
     if shots and screens:
         save_screens_below(browser, session, name, width, height, screens, shots)
-    print("%s: %s, %d bytes, DOM ready at %.0f ms and loaded at %.0f ms (navigation timing; %.2f s seen over the pipe), "
+    print("%s: %s, %d bytes, parsed at %.0f ms, DOMContentLoaded handlers (the viewer's first frame) done at %.0f ms, "
+          "loaded at %.0f ms (navigation timing; %.2f s seen over the pipe), "
           "%d px wide in a %d px window, first screen grey variance %.1f%s" % (
-        page, "ok" if not problems else "FAILED", os.path.getsize(page), measured["domReadyMs"], measured["loadMs"],
+        page, "ok" if not problems else "FAILED", os.path.getsize(page), measured["parsedMs"], measured["domReadyMs"],
+        measured["loadMs"],
         loaded_s, measured["scrollWidth"],
         measured["innerWidth"], variance, canvas_note))
     browser.send("Target.closeTarget", {"targetId": target})

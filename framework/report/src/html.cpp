@@ -48,6 +48,7 @@ const char* pageStyle() {
          "vertical-align:top;white-space:nowrap}th{background:#f4f4f4}td.l,th.l{text-align:left;white-space:normal}"
          "td details{max-width:520px;text-align:left}td summary{cursor:pointer}"
          ".top{display:flex;flex-wrap:wrap;gap:16px;align-items:flex-start}"
+         ".card ul{margin:4px 0;padding-left:20px}.card h3{margin:10px 0 2px}"
          ".card{flex:1 1 460px;min-width:0;border:1px solid #ddd;border-radius:6px;padding:10px 14px;background:#fcfcfc}"
          ".verdict{font-size:17px;font-weight:600;margin:2px 0 6px}.ok{color:#1a7f37}.bad{color:#b00}.warn{color:#a40}"
          ".figures{display:grid;grid-template-columns:repeat(4,minmax(0,1fr));gap:4px 12px;margin:6px 0}"

@@ -36,7 +36,7 @@ std::string pictures(const fs::path& folder, const std::string& prefix, int widt
   html << "<div class=pictures>";
   for (const auto& name : filesLike(folder, prefix, ".png"))
     html << "<figure><a href='" << escaped(name) << "'><img src='" << escaped(name) << "' width='" << width
-         << "' loading='lazy' alt='" << escaped(name) << "'></a><figcaption>" << escaped(name) << "</figcaption></figure>";
+         << "' alt='" << escaped(name) << "'></a><figcaption>" << escaped(name) << "</figcaption></figure>";
   html << "</div>";
   return html.str();
 }
@@ -105,9 +105,9 @@ std::string runReportHtml(const std::string& run_folder) {
   html << "<!DOCTYPE html>\n<html lang=en><head><meta charset='utf-8'><meta name=viewport content='width=device-width'>"
        << "<title>aom run " << escaped(run.name) << "</title><style>" << pageStyle() << "</style></head><body>\n";
   html << "<h1>aom run <code>" << escaped(run.name) << "</code></h1>\n";
-  html << "<div class=top>" << summaryCard(run) << viewerSection(run) << "</div>\n";
+  html << "<div class=top><div class=card>" << summaryCard(run) << "<h3>Support changes</h3>" << supportChanges(run)
+       << "</div>" << viewerSection(run) << "</div>\n";
   html << "<h3>Loops (the method's Table 1)</h3>" << loopsTable(run);
-  html << "<h3>Support changes</h3>" << supportChanges(run);
   html << section("How the run went", plots(voxelPlots(run) + poseErrorPlots(run) + registrationPlots(run)), "plots");
   html << section("Candidate support changes: Θ and its factors", thetaPlots(run), "candidates");
   html << section("Registration quality before and after loop optimisation (Fig. 6)", plots(qualityHistograms(run)));

@@ -63,7 +63,7 @@ std::string summaryCard(const RunFolder& run) {
   int not_ok = 0;
   actionsNotOk(run, not_ok);
   std::ostringstream html;
-  html << "<div class=card><div class='verdict " << (complete ? "ok'>✔ " : "bad'>✘ ") << escaped(verdictText(run))
+  html << "<div class='verdict " << (complete ? "ok'>✔ " : "bad'>✘ ") << escaped(verdictText(run))
        << "</div>";
   html << "<div class=meta>" << folded(run.metrics.value("stop_reason", std::string()), 150) << "</div>";
   if (run.metrics.contains("evaluation_error"))
@@ -80,7 +80,7 @@ std::string summaryCard(const RunFolder& run) {
        << figure(escaped(run.aom_version.empty() ? "unknown" : run.aom_version), "aom version") << "</div>";
   html << "<div class=meta>object <code>" << escaped(run.object.empty() ? "–" : run.object) << "</code> · config <code>"
        << escaped(run.config_source.empty() ? "–" : run.config_source) << "</code> · seed " << escaped(run.seed.empty() ? "–" : run.seed)
-       << "</div><div class=meta>" << fileLinks(run) << "</div></div>\n";
+       << "</div><div class=meta>" << fileLinks(run) << "</div>\n";
   return html.str();
 }
 
@@ -90,8 +90,10 @@ std::string loopsTable(const RunFolder& run) {
   const std::map<int, int> not_ok = actionsNotOk(run, total);
   const CsvTable& t = run.loops;
   const std::vector<std::string> header{"loop", "frames", "pushes", "turned °", "OBB (mm)", "map size", "unlabeled",
-                                        "empty", "occupied", "occluded", "ocplane", "closure ° before → after",
-                                        "inter-loop fitness", "actions not ok", "then"};
+                                        "empty", "occupied", "occluded", "ocplane",
+                                        "<span title='loop closure error before and after loop optimisation'>closure °</span>",
+                                        "<span title='fitness of the loop registered to the model so far'>inter-loop fit</span>",
+                                        "<span title='actions the camera did not pass (verdicts.csv)'>not ok</span>", "then"};
   std::vector<std::vector<std::string>> rows;
   for (const auto& row : t.rows) {
     const int loop = int(t.number(row, "loop"));
@@ -106,8 +108,7 @@ std::string loopsTable(const RunFolder& run) {
                     fixed(t.number(row, "closure_before_deg"), 2) + " → " + fixed(t.number(row, "closure_after_deg"), 2),
                     fixed(t.number(row, "inter_loop_fitness"), 3),
                     bad == not_ok.end() ? "0" : "<span class=bad>" + std::to_string(bad->second) + "</span>",
-                    chosen == "-" ? "<td class=l>stop</td>"
-                                  : "<td class=l>" + escaped(chosen) + " (Θ " + shown(t.number(row, "theta"), 3) + ")</td>"});
+                    chosen == "-" ? "stop" : escaped(chosen) + " (Θ " + shown(t.number(row, "theta"), 3) + ")"});
   }
   return htmlTable(header, rows);
 }

@@ -9,7 +9,7 @@
 namespace aom::report {
 
 /// Object, config and seed, verdict, loops, the figures against the truth,
-/// times, version and the folder's files.
+/// times, version and the folder's files (the caller puts it in a card).
 std::string summaryCard(const RunFolder& run);
 /// One row per loop: OBB (mm), map size, the five voxel states, closure, the change chosen after it.
 std::string loopsTable(const RunFolder& run);

@@ -3,15 +3,12 @@
 // every k-th), mesh.ply (simplified by vertex clustering above
 // kMaxViewerTriangles) and the model's OBB, embedded in the page with the
 // bundled three.js, so the page needs no network.
-#include <cstddef>
 #include <string>
 
+#include "aom/report/report.hpp"
 #include "run_folder.hpp"
 
 namespace aom::report {
-
-constexpr std::size_t kMaxViewerPoints = 30000;
-constexpr std::size_t kMaxViewerTriangles = 60000;
 
 /// The viewer's controls, canvas, legend, data and script; a note instead
 /// when the folder has no model.

@@ -2,6 +2,7 @@
 // Pictures and the pages of a run folder: the model seen from the six sides
 // of its OBB (the method's Fig. 7/8), report.html (summary first, plots as
 // inline SVG, a 3-D viewer; reads offline) and the comparison of runs.
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,12 @@ namespace aom::report {
 /// coloured points looking at the box from each side, with the box's edges.
 /// `obb` and `model` in the same frame.
 void writeModelViews(const std::string& folder, const PointCloud& model, const Obb& obb, int size_px = 480);
+
+/// The page's budget: the 3-D viewer shows at most this many of model.ply's
+/// points (every k-th) and of mesh.ply's triangles (vertex clustering on a
+/// coarser grid until it fits), which keeps a page under 2 MB.
+constexpr std::size_t kMaxViewerPoints = 30000;
+constexpr std::size_t kMaxViewerTriangles = 60000;
 
 /// The run folder's report page from what the folder holds (metrics.json,
 /// loops.csv, tasks.csv, verdicts.csv, steps.csv, registration_quality.csv,

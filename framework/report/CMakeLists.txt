@@ -30,7 +30,7 @@ add_custom_command(OUTPUT ${npm_stamp}
   VERBATIM)
 add_custom_command(OUTPUT ${web_out}/viewer_bundle.js
   COMMAND ${CMAKE_COMMAND} -E copy ${web_src}/viewer.js ${web_out}/viewer.js
-  COMMAND ${web_out}/node_modules/@esbuild/linux-x64/bin/esbuild viewer.js --bundle --minify --format=iife
+  COMMAND ${web_out}/node_modules/.bin/esbuild viewer.js --bundle --minify --format=iife
           --target=es2020 --legal-comments=eof --log-level=warning --outfile=viewer_bundle.js
   WORKING_DIRECTORY ${web_out}
   DEPENDS ${web_src}/viewer.js ${npm_stamp}

@@ -87,41 +87,47 @@ Quantiser quantiserFor(const std::vector<std::array<float, 3>>& a, const std::ve
   return q;
 }
 
-/// Vertex clustering on a grid, coarser until the mesh fits the budget:
-/// deterministic (clusters numbered in vertex order).
+/// One pass of vertex clustering: every vertex moves to the mean of its grid
+/// cell's vertices (colours averaged too); triangles that collapse go.
+PlyContent clustered(const PlyContent& mesh, const std::array<double, 3>& centre, double cell) {
+  std::unordered_map<std::uint64_t, std::uint32_t> cluster_of_cell;
+  std::vector<std::uint32_t> cluster(mesh.xyz.size());
+  std::vector<std::array<double, 6>> sum;  // x y z r g b
+  std::vector<int> members;
+  for (std::size_t i = 0; i < mesh.xyz.size(); ++i) {
+    std::uint64_t key = 0;  // 21 bits a axis
+    for (int k = 0; k < 3; ++k) key = key * 2097152u + std::uint64_t(std::llround((mesh.xyz[i][k] - centre[k]) / cell) + 1048576);
+    const auto [it, fresh] = cluster_of_cell.emplace(key, std::uint32_t(sum.size()));
+    if (fresh) sum.push_back({}), members.push_back(0);
+    cluster[i] = it->second;
+    for (int k = 0; k < 3; ++k) {
+      sum[it->second][k] += mesh.xyz[i][k];
+      if (!mesh.rgb.empty()) sum[it->second][3 + k] += mesh.rgb[i][k];
+    }
+    ++members[it->second];
+  }
+  PlyContent out;
+  for (std::size_t c = 0; c < sum.size(); ++c) {
+    const double n = members[c];
+    out.xyz.push_back({float(sum[c][0] / n), float(sum[c][1] / n), float(sum[c][2] / n)});
+    if (!mesh.rgb.empty()) out.rgb.push_back({std::uint8_t(sum[c][3] / n), std::uint8_t(sum[c][4] / n), std::uint8_t(sum[c][5] / n)});
+  }
+  for (const auto& t : mesh.triangles) {
+    const std::array<std::uint32_t, 3> u{cluster[t[0]], cluster[t[1]], cluster[t[2]]};
+    if (u[0] != u[1] && u[1] != u[2] && u[0] != u[2]) out.triangles.push_back(u);
+  }
+  return out;
+}
+
+/// The mesh within kMaxViewerTriangles: clustered on a grid made 1.5 times
+/// coarser until it fits; deterministic (clusters numbered in vertex order).
+/// `cell_m`: the grid used, 0 when the mesh fits as it is.
 PlyContent simplified(const PlyContent& mesh, double& cell_m) {
   PlyContent out = mesh;
-  Quantiser bounds = quantiserFor(mesh.xyz, {});
+  const Quantiser bounds = quantiserFor(mesh.xyz, {});
   cell_m = 0;
   for (double cell = bounds.radius / 400; out.triangles.size() > kMaxViewerTriangles; cell *= 1.5) {
-    std::unordered_map<std::uint64_t, std::uint32_t> cluster_of_cell;
-    std::vector<std::uint32_t> cluster(mesh.xyz.size());
-    std::vector<std::array<double, 3>> sum;
-    std::vector<std::array<double, 3>> colour;
-    std::vector<int> members;
-    for (std::size_t i = 0; i < mesh.xyz.size(); ++i) {
-      std::uint64_t key = 0;
-      for (int k = 0; k < 3; ++k) key = key * 2097152u + std::uint64_t(std::llround((mesh.xyz[i][k] - bounds.centre[k]) / cell) + 1048576);
-      const auto [it, fresh] = cluster_of_cell.emplace(key, std::uint32_t(sum.size()));
-      if (fresh) sum.push_back({0, 0, 0}), colour.push_back({0, 0, 0}), members.push_back(0);
-      cluster[i] = it->second;
-      for (int k = 0; k < 3; ++k) {
-        sum[it->second][k] += mesh.xyz[i][k];
-        if (!mesh.rgb.empty()) colour[it->second][k] += mesh.rgb[i][k];
-      }
-      ++members[it->second];
-    }
-    out = {};
-    for (std::size_t c = 0; c < sum.size(); ++c) {
-      out.xyz.push_back({float(sum[c][0] / members[c]), float(sum[c][1] / members[c]), float(sum[c][2] / members[c])});
-      if (!mesh.rgb.empty())
-        out.rgb.push_back({std::uint8_t(colour[c][0] / members[c]), std::uint8_t(colour[c][1] / members[c]),
-                           std::uint8_t(colour[c][2] / members[c])});
-    }
-    for (const auto& t : mesh.triangles) {
-      const std::array<std::uint32_t, 3> u{cluster[t[0]], cluster[t[1]], cluster[t[2]]};
-      if (u[0] != u[1] && u[1] != u[2] && u[0] != u[2]) out.triangles.push_back(u);
-    }
+    out = clustered(mesh, bounds.centre, cell);
     cell_m = cell;
   }
   return out;
@@ -178,6 +184,57 @@ struct ViewerData {
   bool distances = false, mesh = false, obb = false;
 };
 
+/// Each shown point's distance to the truth as one byte (kDistanceStepMm steps).
+std::string distanceBytes(const RunFolder& run, std::size_t points, std::size_t stride) {
+  const fs::path file = run.path / "model_truth_distance.ply";
+  const PlyContent distance = readPly(file, "distance_mm");
+  if (distance.scalar.size() != points)
+    throw Error(file.string() + ": " + std::to_string(distance.scalar.size()) + " distances for the " +
+                std::to_string(points) + " points of model.ply; they must match point for point: run `aom eval " +
+                run.path.string() + "` to write it again");
+  std::vector<std::uint8_t> steps;
+  for (const float mm : everyKth(distance.scalar, stride))
+    steps.push_back(std::uint8_t(std::isfinite(mm) ? std::min(255L, std::lround(mm / kDistanceStepMm)) : 255));
+  return base64Of(steps);
+}
+
+void pointsJson(std::ostream& j, const RunFolder& run, const PlyContent& model, const Quantiser& q,
+                const ViewerObb& obb, ViewerData& d) {
+  const std::size_t stride = std::max<std::size_t>(1, (model.xyz.size() + kMaxViewerPoints - 1) / kMaxViewerPoints);
+  const std::vector<std::array<float, 3>> xyz = everyKth(model.xyz, stride);
+  std::vector<std::uint8_t> rgb;
+  for (const auto& c : everyKth(model.rgb, stride)) rgb.insert(rgb.end(), c.begin(), c.end());
+  if (rgb.empty()) rgb.assign(xyz.size() * 3, 120);
+  j << ",\"points\":{\"xyz\":\"" << base64Of(q.encode(xyz)) << "\",\"rgb\":\"" << base64Of(rgb) << "\",\"size_m\":"
+    << fixed(pointSize(obb, q, xyz.size()), 5);
+  d.distances = run.has("model_truth_distance.ply");
+  if (d.distances) j << ",\"distance\":\"" << distanceBytes(run, model.xyz.size(), stride) << "\"";
+  j << "}";
+  d.points_note = std::to_string(xyz.size()) + " of " + std::to_string(model.xyz.size()) + " points" +
+                  (stride > 1 ? " (every " + std::to_string(stride) + "th)" : "");
+}
+
+void meshJson(std::ostream& j, const PlyContent& mesh, const Quantiser& q, ViewerData& d) {
+  double cell_m = 0;
+  const PlyContent shown_mesh = simplified(mesh, cell_m);
+  std::vector<std::uint8_t> rgb;
+  for (const auto& c : shown_mesh.rgb) rgb.insert(rgb.end(), c.begin(), c.end());
+  const bool small = shown_mesh.xyz.size() < 65536;  // 16-bit indices halve the faces' bytes
+  std::vector<std::uint16_t> faces16;
+  std::vector<std::uint32_t> faces32;
+  for (const auto& t : shown_mesh.triangles)
+    for (const auto v : t) small ? faces16.push_back(std::uint16_t(v)) : faces32.push_back(v);
+  j << ",\"mesh\":{\"xyz\":\"" << base64Of(q.encode(shown_mesh.xyz)) << "\",\"faces\":\""
+    << (small ? base64Of(faces16) : base64Of(faces32)) << "\",\"index_bytes\":" << (small ? 2 : 4);
+  if (!rgb.empty()) j << ",\"rgb\":\"" << base64Of(rgb) << "\"";
+  j << "}";
+  d.mesh = true;
+  d.mesh_note = std::to_string(shown_mesh.triangles.size()) + " triangles" +
+                (cell_m > 0 ? " (mesh.ply's " + std::to_string(mesh.triangles.size()) + " clustered at " +
+                                  fixed(cell_m * 1e3, 1) + " mm)"
+                            : "");
+}
+
 ViewerData viewerData(const RunFolder& run) {
   ViewerData d;
   const PlyContent model = readPly(run.path / "model.ply");
@@ -185,51 +242,11 @@ ViewerData viewerData(const RunFolder& run) {
   if (run.has("mesh.ply")) mesh = readPly(run.path / "mesh.ply");
   const Quantiser q = quantiserFor(model.xyz, mesh.xyz);
   const ViewerObb obb = readModelObb(run.path / "obb_model.json");
-  const std::size_t stride = std::max<std::size_t>(1, (model.xyz.size() + kMaxViewerPoints - 1) / kMaxViewerPoints);
   std::ostringstream j;
   j << "{\"origin\":" << numbers(q.origin.data(), 3, 6) << ",\"scale\":" << shown(q.scale, 8)
     << ",\"centre\":" << numbers(q.centre.data(), 3, 6) << ",\"radius\":" << fixed(q.radius, 6);
-  const std::vector<std::array<float, 3>> xyz = everyKth(model.xyz, stride);
-  std::vector<std::uint8_t> rgb;
-  for (const auto& c : everyKth(model.rgb, stride)) rgb.insert(rgb.end(), c.begin(), c.end());
-  if (rgb.empty()) rgb.assign(xyz.size() * 3, 120);
-  j << ",\"points\":{\"xyz\":\"" << base64Of(q.encode(xyz)) << "\",\"rgb\":\"" << base64Of(rgb) << "\",\"size_m\":"
-    << fixed(pointSize(obb, q, xyz.size()), 5);
-  d.points_note = std::to_string(xyz.size()) + " of " + std::to_string(model.xyz.size()) + " points" +
-                  (stride > 1 ? " (every " + std::to_string(stride) + "th)" : "");
-  if (run.has("model_truth_distance.ply")) {
-    const PlyContent distance = readPly(run.path / "model_truth_distance.ply", "distance_mm");
-    if (distance.scalar.size() != model.xyz.size())
-      throw Error((run.path / "model_truth_distance.ply").string() + ": " + std::to_string(distance.scalar.size()) +
-                  " distances for the " + std::to_string(model.xyz.size()) + " points of model.ply; they must match point "
-                  "for point: run `aom eval` on the folder to write it again");
-    std::vector<std::uint8_t> steps;
-    for (const float mm : everyKth(distance.scalar, stride))
-      steps.push_back(std::uint8_t(std::isfinite(mm) ? std::min(255L, std::lround(mm / kDistanceStepMm)) : 255));
-    j << ",\"distance\":\"" << base64Of(steps) << "\"";
-    d.distances = true;
-  }
-  j << "}";
-  if (!mesh.triangles.empty()) {
-    double cell_m = 0;
-    const PlyContent shown_mesh = simplified(mesh, cell_m);
-    std::vector<std::uint8_t> mesh_rgb;
-    for (const auto& c : shown_mesh.rgb) mesh_rgb.insert(mesh_rgb.end(), c.begin(), c.end());
-    const bool small = shown_mesh.xyz.size() < 65536;
-    std::vector<std::uint16_t> faces16;
-    std::vector<std::uint32_t> faces32;
-    for (const auto& t : shown_mesh.triangles)
-      for (const auto v : t) small ? faces16.push_back(std::uint16_t(v)) : faces32.push_back(v);
-    j << ",\"mesh\":{\"xyz\":\"" << base64Of(q.encode(shown_mesh.xyz)) << "\",\"faces\":\""
-      << (small ? base64Of(faces16) : base64Of(faces32)) << "\",\"index_bytes\":" << (small ? 2 : 4);
-    if (!mesh_rgb.empty()) j << ",\"rgb\":\"" << base64Of(mesh_rgb) << "\"";
-    j << "}";
-    d.mesh = true;
-    d.mesh_note = std::to_string(shown_mesh.triangles.size()) + " triangles" +
-                  (cell_m > 0 ? " (mesh.ply's " + std::to_string(mesh.triangles.size()) + " clustered at " +
-                                    fixed(cell_m * 1e3, 1) + " mm)"
-                              : "");
-  }
+  pointsJson(j, run, model, q, obb, d);
+  if (!mesh.triangles.empty()) meshJson(j, mesh, q, d);
   if (obb.found) {
     j << ",\"obb\":{\"extents\":" << numbers(obb.extents.data(), 3, 6)
       << ",\"T_M_B_column_major\":" << numbers(obb.column_major.data(), 16, 6) << "}";

@@ -163,8 +163,12 @@ MEASURE = """JSON.stringify((() => {
   const canvas = document.querySelector('#aom-viewer canvas');
   const r = canvas ? canvas.getBoundingClientRect() : null;
   const nav = performance.getEntriesByType('navigation')[0] || {};
+  const bytes = (nodes, part) => [...nodes].reduce((n, e) => n + new TextEncoder().encode(part(e)).length, 0);
+  const parts = {script: bytes(document.querySelectorAll('script:not([type])'), (e) => e.textContent),
+                 data: bytes(document.querySelectorAll('script[type="application/json"]'), (e) => e.textContent),
+                 svg: bytes(document.querySelectorAll('svg'), (e) => e.outerHTML)};
   return {scrollWidth: document.documentElement.scrollWidth, innerWidth: window.innerWidth,
-          parsedMs: nav.domInteractive || 0, domReadyMs: nav.domContentLoadedEventEnd || 0, loadMs: nav.loadEventEnd || 0,
+          parts: parts, parsedMs: nav.domInteractive || 0, domReadyMs: nav.domContentLoadedEventEnd || 0, loadMs: nav.loadEventEnd || 0,
           title: document.title, text: document.body ? document.body.innerText.length : 0,
           canvas: r ? {x: r.x + window.scrollX, y: r.y + window.scrollY, width: r.width, height: r.height} : null};
 })())"""
@@ -247,10 +251,12 @@ def check_page(browser, page, want_viewer, width, height, shots, screens=0):
                     f.write(canvas_png)
     if shots and screens:
         save_screens_below(browser, session, name, width, height, screens, shots)
-    print("%s: %s, %d bytes, parsed at %.0f ms, DOMContentLoaded handlers (the viewer's first frame) done at %.0f ms, "
+    parts = measured["parts"]
+    print("%s: %s, %d bytes (inline script %d, viewer data %d, SVG %d as the browser serialises it), parsed at %.0f ms, DOMContentLoaded handlers (the viewer's first frame) done at %.0f ms, "
           "loaded at %.0f ms (navigation timing; %.2f s seen over the pipe), "
           "%d px wide in a %d px window, first screen grey variance %.1f%s" % (
-        page, "ok" if not problems else "FAILED", os.path.getsize(page), measured["parsedMs"], measured["domReadyMs"],
+        page, "ok" if not problems else "FAILED", os.path.getsize(page), parts["script"], parts["data"], parts["svg"],
+        measured["parsedMs"], measured["domReadyMs"],
         measured["loadMs"],
         loaded_s, measured["scrollWidth"],
         measured["innerWidth"], variance, canvas_note))

@@ -425,9 +425,9 @@ TEST(CompleteMap, EveryThetaIsZeroAndTheRunStops) {
 }
 
 // The milk box (128 x 257 x 119 mm) on its +-X side stands 128 mm on a 119 mm
-// wide footprint, ratio 1.08: above max_height_ratio 1.0 it is feasible and
-// scored down by 1.0 / 1.08; at 1.5 it scores 1.
-TEST(Pushability, ATallStanceIsScoredDownNotRefused) {
+// wide footprint, ratio 1.08: refused above max_height_ratio 1.0, accepted
+// once the stance just pushed round was taller (ratio 1.2).
+TEST(Pushability, AStanceNoTallerThanTheOnePushedRoundIsAccepted) {
   for (const char* plugin : {"parallel_jaw", "obb_center", "product"})
     if (!PluginHost::available(plugin)) GTEST_SKIP() << plugin << " is not in this build";
   const Eigen::Vector3d lo(-0.064, -0.1285, 0.0), hi(0.064, 0.1285, 0.119);
@@ -446,9 +446,10 @@ TEST(Pushability, ATallStanceIsScoredDownNotRefused) {
   scene.obb = obb;
   scene.map = &map;
   scene.T_W_camera.translation() = Eigen::Vector3d(0.8, 0, 0.6);
-  const auto pushableOnX = [&](double max_ratio) {
+  const auto pushableOnX = [&](double proven_ratio) {
     planning::CandidateSettings settings;
-    settings.max_height_ratio = max_ratio;
+    settings.max_height_ratio = 1.0;
+    settings.proven_height_ratio = proven_ratio;
     const auto candidates = planning::evaluateCandidates(
         scene, {&judges.get<GraspEvaluator>(), &judges.get<StabilityChecker>(), &judges.get<TaskScorer>(), nullptr},
         settings);
@@ -456,13 +457,13 @@ TEST(Pushability, ATallStanceIsScoredDownNotRefused) {
       if (c.factors.task.name() == "+Z+X") return c.factors.pushability;  // lay it on +X
     throw Error("no candidate +Z+X");
   };
-  const Feasibility tall = pushableOnX(1.0);
-  EXPECT_TRUE(tall.feasible) << tall.reason;
-  EXPECT_NE(tall.reason.find("max_height_ratio"), std::string::npos) << tall.reason;
-  EXPECT_NEAR(tall.score, 1.0 / (0.128 / 0.119), 0.02) << "scored down by max_height_ratio / ratio";
-  const Feasibility squat = pushableOnX(1.5);
-  EXPECT_TRUE(squat.feasible) << squat.reason;
-  EXPECT_EQ(squat.score, 1.0) << squat.reason;
+  const Feasibility refused = pushableOnX(0.0);
+  EXPECT_FALSE(refused.feasible);
+  EXPECT_NE(refused.reason.find("max_height_ratio"), std::string::npos) << refused.reason;
+  EXPECT_FALSE(pushableOnX(1.05).feasible);
+  const Feasibility accepted = pushableOnX(1.2);
+  EXPECT_TRUE(accepted.feasible) << accepted.reason;
+  EXPECT_NEAR(accepted.score, 1.0 / (0.128 / 0.119), 0.02) << "scored down by max_height_ratio / ratio";
 }
 
 // ---------------------------------------------------------------- termination and bad inputs

@@ -66,8 +66,7 @@ const ParamSchema& pipelineSchema() {
         .range(1.0, 90.0);
     s.real("min_push_width", 0.04, "m", "pushability: narrower footprint side on the new support").range(0.0, 1.0);
     s.real("max_height_ratio", 1.5, "",
-           "pushability: height over the narrower footprint side on the new support above which a stance is "
-           "scored down (by this over its ratio): pushes turn taller stances less")
+           "pushability: height over the narrower footprint side on the new support; taller stances tip when pushed")
         .range(0.1, 100.0);
     s.real("tip_friction", 0.3, "",
            "tips (a push near the top that turns the object onto the opposite side): the table friction they rely "

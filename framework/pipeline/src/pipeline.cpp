@@ -542,6 +542,15 @@ class Pipeline::Impl {
               "(pipeline.inter_loop_table_tolerance " + fixed(s_.inter_loop_table_tolerance * 1e3, 1) + " mm)");
   }
 
+  /// Height over the narrower footprint side of the OBB as it stands (its
+  /// axis nearest the table normal is the height).
+  static double heightRatio(const Obb& obb) {
+    int up = 0;
+    for (int i = 1; i < 3; ++i)
+      if (std::abs(obb.T_W_B.linear()(2, i)) > std::abs(obb.T_W_B.linear()(2, up))) up = i;
+    return obb.extents[up] / std::min(obb.extents[(up + 1) % 3], obb.extents[(up + 2) % 3]);
+  }
+
   /// OBB, voxel map, candidates and the decision to stop. True = stop.
   bool plan(LoopRecord& record, Result& result) {
     const PointCloud model_W = perception::transformed(model_M_, result.T_W_M);
@@ -567,6 +576,7 @@ class Pipeline::Impl {
     planning::CandidateSettings candidates = s_.candidates;
     candidates.expected_push_deg = std::clamp(std::abs(record.turned_deg) / std::max(1, int(record.frames.size()) - 1),
                                               1.0, 90.0);
+    if (std::abs(record.turned_deg) >= s_.loop_degrees) candidates.proven_height_ratio = heightRatio(record.obb);
     record.candidates = planning::evaluateCandidates(
         scene, {p_.grasp, p_.stability, p_.scorer, p_.arm->motionCost()}, candidates);
     outputs_.writeTasks(record.loop, record.candidates);

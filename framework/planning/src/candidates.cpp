@@ -49,17 +49,23 @@ Feasibility pushability(const Obb& obb, ObbSide support, const CandidateSettings
             "the footprint on " + side + " is " + std::to_string(width) + " m wide; pushing needs at least " +
                 std::to_string(settings.min_push_width) + " m (min_push_width)"};
   const double ratio = obb.extents[axis] / width;
-  // Not refused: the push height is derived from the footprint (below the
-  // height at which the push would tip it, push_scale.hpp), so a tall stance
-  // turns, only less per push than a squat one. Scored down so that a stance
-  // within the ratio wins when there is one (the sugar box lying on its 50 mm
-  // edge, ratio 2.0, outscored lying flat by 1 % and then turned 267 deg in 60
-  // pushes instead of 365 in 32).
+  if (ratio > std::max(settings.max_height_ratio, settings.proven_height_ratio))
+    return {false, 0.0,
+            "standing on " + side + " it is " + std::to_string(ratio) + " times as tall as its footprint is narrow; "
+                "pushes would tip it over above max_height_ratio = " + std::to_string(settings.max_height_ratio) +
+                (settings.proven_height_ratio > 0
+                     ? " (and it is taller than the " + std::to_string(settings.proven_height_ratio) +
+                           " of the stance it was pushed round on)"
+                     : "")};
+  // Taller than the limit but no taller than the stance just pushed round: feasible, scored down so
+  // that a stance within the limit wins when there is one (the sugar box lying on its 50 mm edge,
+  // ratio 2.0, outscored lying flat by 1 % and then turned 267 deg in 60 pushes instead of 365 in 32).
   if (ratio > settings.max_height_ratio)
     return {true, settings.max_height_ratio / ratio,
             "standing on " + side + " it is " + std::to_string(ratio) + " times as tall as its footprint is narrow, " +
                 "above max_height_ratio = " + std::to_string(settings.max_height_ratio) +
-                "; scored down: pushes turn a taller stance less"};
+                "; accepted, scored down: it was pushed round standing at " +
+                std::to_string(settings.proven_height_ratio)};
   return {true, 1.0, ""};
 }
 

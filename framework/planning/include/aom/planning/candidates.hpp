@@ -39,10 +39,14 @@ struct CandidateSettings {
   double rays_per_voxel = 1.0;
   /// Pushability: the narrower side of the footprint on the new support, m.
   double min_push_width = 0.04;
-  /// Pushability: height over the narrower footprint side on the new support
-  /// above which a stance is scored down (by max_height_ratio / ratio): pushes
-  /// turn taller stances less.
+  /// Pushability: height over the narrower footprint side on the new support;
+  /// taller stances tip over when pushed round.
   double max_height_ratio = 1.5;
+  /// The height ratio of the stance the object was just pushed round on (0:
+  /// none). A stance no taller than that one is accepted above
+  /// max_height_ratio: this run has shown pushes turn the object at it (the
+  /// mustard bottle stands at 2.9; lying on its edge, 1.6, was refused).
+  double proven_height_ratio = 0.0;
   /// Tips: the table friction the push relies on. A push at height h tips
   /// the object over an edge at horizontal distance d from its centre of mass
   /// only when d / h is below the friction; above it the object slides.

@@ -4,7 +4,6 @@
 // Gauss-Newton step (small-angle linearisation, Eigen LDLT) per iteration.
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <vector>
 
@@ -215,12 +214,9 @@ class IcpColorPointToPlane final : public Registration {
   static ParamSchema parameters() {
     ParamSchema s;
     // Two levels suffice from an identity guess 10 deg / 3.5 cm off (the push
-    // loop); the fine level's translation tolerance sits at the jitter of
-    // colour-guided pairs, far below the error. The rotation tolerance is
-    // derived (0): a fixed angle is a different displacement on a can and on a
-    // box, and a can's pose slides about its axis in updates too small to see
-    // while a fixed angle keeps it iterating until the cap drops the frame.
-    declareIcpSettings(s, {{0.012, 0.004}, {0.04, 0.01}, {15, 20}, 3000, 0, 0.0, 1e-4});
+    // loop); the fine level's tolerances sit at the jitter of colour-guided
+    // pairs (~1e-4 rad per update), far below the error (~0.1 deg, 0.3 mm).
+    declareIcpSettings(s, {{0.012, 0.004}, {0.04, 0.01}, {15, 20}, 3000, 0, 2e-4, 1e-4});
     s.flag("use_color", true, "weight and reject correspondences by colour similarity (off: geometry only)");
     s.real("color_sigma", 0.1, "", "colour distance (RGB in [0, 1], divided by sqrt 3) at which a pair's weight "
                                    "falls to exp(-1/2)")
@@ -272,7 +268,6 @@ class IcpColorPointToPlane final : public Registration {
     Pose3 T = guess;
     int iterations = 0;
     bool converged = false;
-    const double rotation_tolerance = rotationTolerance(source);
     LevelClouds& clouds = clouds_;
     for (std::size_t l = 0; l < settings_.levels.size(); ++l) {
       prepareLevel(source_levels_[l], target_levels_[l], settings_.source_budget, clouds);
@@ -283,7 +278,7 @@ class IcpColorPointToPlane final : public Registration {
       const auto accumulate = [&](const Pose3& at, NormalEquations& equations) {
         matchLevel(clouds, at, level.max_distance, rules_, &equations);
       };
-      converged = gaussNewtonLevel(accumulate, clouds.pivot, level.iterations, scale * rotation_tolerance,
+      converged = gaussNewtonLevel(accumulate, clouds.pivot, level.iterations, scale * settings_.rotation_tolerance,
                                    scale * settings_.translation_tolerance, false, T, iterations);
     }
     const std::vector<Match> matches = matchLevel(clouds, T, settings_.levels.back().max_distance, rules_, nullptr);
@@ -293,26 +288,6 @@ class IcpColorPointToPlane final : public Registration {
   }
 
  private:
-  /// The given rotation_tolerance, or the rotation that moves the source's
-  /// points (at their RMS radius, in 5 mm steps, at least 10 mm) as far as
-  /// translation_tolerance; reported when it changes.
-  double rotationTolerance(const WorkCloud& source) {
-    if (settings_.rotation_tolerance > 0.0) return settings_.rotation_tolerance;
-    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-    for (const auto& p : source.xyz) centre += p.cast<double>();
-    centre /= double(source.xyz.size());
-    const double radius = std::max(0.010, 0.005 * std::round(rmsRadius(source, centre) / 0.005));
-    const double tolerance = settings_.translation_tolerance / radius;
-    char value[48], reason[200];
-    std::snprintf(value, sizeof value, "%.2g rad", tolerance);
-    std::snprintf(reason, sizeof reason,
-                  "the source cloud's RMS radius is %.0f mm: that rotation moves its points by translation_tolerance "
-                  "%.2g mm",
-                  1000 * radius, 1000 * settings_.translation_tolerance);
-    context().reportDerived("rotation_tolerance", value, reason);
-    return tolerance;
-  }
-
   IcpSettings settings_;
   MatchRules rules_;
   // Working memory kept between calls (see VoxelLevel::assign): an instance

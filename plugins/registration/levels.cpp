@@ -56,10 +56,7 @@ void declareIcpSettings(ParamSchema& s, const LevelDefaults& d) {
     s.integer("normal_neighbours", d.normal_neighbours, "points",
               "k nearest neighbours for PCA normals (and intensity gradients) when the clouds have none")
         .range(3, 64);
-  s.real("rotation_tolerance", d.rotation_tolerance, "rad",
-         d.rotation_tolerance > 0.0 ? "a level ends when an update rotates less than this ..."
-                                    : "a level ends when an update rotates less than this (0: derived, the rotation "
-                                      "that moves the source's points by translation_tolerance) ...")
+  s.real("rotation_tolerance", d.rotation_tolerance, "rad", "a level ends when an update rotates less than this ...")
       .range(0.0, 0.1);
   s.real("translation_tolerance", d.translation_tolerance, "m", "... and translates less than this").range(0.0, 0.1);
   s.integer("min_points", 10, "points",

@@ -39,6 +39,7 @@ add_subdirectory(report)
 add_subdirectory(sweep)
 add_subdirectory(recording)
 add_subdirectory(calibration)
+add_subdirectory(scene)
 if(TARGET aom_planning AND TARGET aom_evaluation AND TARGET aom_perception)
   add_subdirectory(pipeline)
 endif()
@@ -56,9 +57,12 @@ add_executable(aom
   app/modelling_run.cpp
   app/run_evaluation.cpp
   app/sweep_command.cpp
+  app/import_command.cpp
+  app/segment_command.cpp
+  app/first_frame_view.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_config.cpp)
 target_include_directories(aom PRIVATE app)
-target_link_libraries(aom PRIVATE aom::framework aom_sweep aom_recording aom_pipeline aom_evaluation aom_report nlohmann_json::nlohmann_json CLI11::CLI11 opencv_core opencv_imgproc opencv_imgcodecs)
+target_link_libraries(aom PRIVATE aom::framework aom_sweep aom_recording aom_pipeline aom_evaluation aom_report aom_scene nlohmann_json::nlohmann_json CLI11::CLI11 opencv_core opencv_imgproc opencv_imgcodecs)
 # aom calibrate: only when OpenCV's aruco module (libopencv-contrib-dev) is there.
 if(TARGET aom_calibration)
   target_sources(aom PRIVATE app/calibrate_command.cpp)

@@ -9,7 +9,9 @@
 #ifdef AOM_HAVE_CALIBRATION
 #include "calibrate_command.hpp"
 #endif
+#include "import_command.hpp"
 #include "run_evaluation.hpp"
+#include "segment_command.hpp"
 #include "sweep_command.hpp"
 
 namespace {
@@ -78,6 +80,8 @@ int main(int argc, char** argv) {
   plugins->add_option("--plugin-path", plugin_paths, "also search this folder (repeatable)")->allow_extra_args(false);
 
   const aom::app::SweepCommand sweep(app);
+  const aom::app::ImportCommand import(app);
+  const aom::app::SegmentCommand segment(app);
 
 #ifdef AOM_HAVE_CALIBRATION
   aom::app::CalibrateOptions calibrate_options;
@@ -134,6 +138,8 @@ int main(int argc, char** argv) {
     if (*preview) return aom::app::simPreviewCommand(preview_options, preview_out, preview_pushes);
     if (*plugins) return aom::app::pluginsCommand(plugin_name, plugin_paths);
     if (sweep.selected()) return sweep.run();
+    if (import.selected()) return import.run();
+    if (segment.selected()) return segment.run();
 #ifdef AOM_HAVE_CALIBRATION
     if (*calibrate) {
       if (calibrate_options.config.config.empty() && calibrate_options.board_image.empty()) {

@@ -18,6 +18,7 @@
 #include "aom/pipeline/pipeline.hpp"
 #include "aom/recording/recording.hpp"
 #include "aom/report/report.hpp"
+#include "first_frame_view.hpp"
 #include "run_evaluation.hpp"
 
 namespace aom::app {
@@ -210,7 +211,9 @@ int runModelling(const core::ResolvedConfig& config, core::InstanceSet& instance
   checkpoints.resume = options.resume;
   checkpoints.host = &host;
   checkpoints.halt_after_steps = options.halt_after_steps;
-  pipeline::Pipeline modelling(plugins, pipeline::settingsFrom(config.pipeline), log, run_directory, &recorder,
+  FirstFrameView first_frame(log, run_directory, config);  // table.yaml and segmentation.png
+  ObserverPair observers(recorder, first_frame);
+  pipeline::Pipeline modelling(plugins, pipeline::settingsFrom(config.pipeline), log, run_directory, &observers,
                                checkpoints);
   pipeline::Result result;
   try {

@@ -198,6 +198,7 @@ class Pipeline::Impl {
       c.rgbd = p_.camera->capture();
       if (observer_) observer_->onFrameCaptured(c.rgbd);
       c.segmentation = p_.segmenter->segment(c.rgbd, {last_centroid});
+      if (observer_) observer_->onFrameSegmented(c.rgbd, c.segmentation);
       if (c.segmentation.found && c.segmentation.object_W.size() >= 100) return c;
       log_.warn("capture " + std::to_string(attempt + 1) + ": " +
                 (c.segmentation.found ? "too few object points" : c.segmentation.reason) + "; capturing again");

@@ -162,6 +162,8 @@ class Observer {
   virtual ~Observer() = default;
   /// Every capture, kept or not (also the ones the segmenter rejected).
   virtual void onFrameCaptured(const RgbdFrame&) {}
+  /// Every capture with what the segmenter made of it (found or not).
+  virtual void onFrameSegmented(const RgbdFrame&, const Segmentation&) {}
   /// Every arm action, succeeded or not, right after the arm returned.
   virtual void onAction(const ActionRecord&) {}
   virtual void onFrameKept(const FrameRecord&) {}

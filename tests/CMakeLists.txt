@@ -222,3 +222,14 @@ if(TARGET aom_recording AND TARGET aom_replay)
     endif()
   endforeach()
 endif()
+
+# Real frames in (issue 21): aom import, the table plane, aom segment and the
+# calibration check, on folders the tests write and on ../shared/data/real.
+if(TARGET aom_scene AND TARGET aom_replay AND TARGET aom_table_cluster)
+  aom_test(aom_real_frames_tests DEPENDS aom aom_replay aom_table_cluster SOURCES
+    integration/test_support.cpp
+    real/import_test.cpp
+    real/real_frames_test.cpp)
+  target_include_directories(aom_real_frames_tests PRIVATE integration support real)
+  target_link_libraries(aom_real_frames_tests PRIVATE aom_scene aom_recording opencv_core opencv_imgcodecs)
+endif()

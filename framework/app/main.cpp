@@ -10,7 +10,9 @@
 #ifdef AOM_HAVE_CALIBRATION
 #include "calibrate_command.hpp"
 #endif
+#include "import_command.hpp"
 #include "run_evaluation.hpp"
+#include "segment_command.hpp"
 #include "sweep_command.hpp"
 
 namespace {
@@ -80,6 +82,8 @@ int main(int argc, char** argv) {
 
   const aom::app::SweepCommand sweep(app);
   const aom::app::ReportCommands reports(app);
+  const aom::app::ImportCommand import(app);
+  const aom::app::SegmentCommand segment(app);
 
 #ifdef AOM_HAVE_CALIBRATION
   aom::app::CalibrateOptions calibrate_options;
@@ -137,6 +141,8 @@ int main(int argc, char** argv) {
     if (*plugins) return aom::app::pluginsCommand(plugin_name, plugin_paths);
     if (sweep.selected()) return sweep.run();
     if (reports.selected()) return reports.run();
+    if (import.selected()) return import.run();
+    if (segment.selected()) return segment.run();
 #ifdef AOM_HAVE_CALIBRATION
     if (*calibrate) {
       if (calibrate_options.config.config.empty() && calibrate_options.board_image.empty()) {

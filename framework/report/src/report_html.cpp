@@ -112,6 +112,9 @@ std::string runReportHtml(const std::string& run_folder) {
   html << section("Candidate support changes: Θ and its factors", thetaPlots(run), "candidates");
   html << section("Registration quality before and after loop optimisation (Fig. 6)", plots(qualityHistograms(run)));
   html << section("The model from the six sides of its OBB (Fig. 7/8)", pictures(run.path, "model_view_", 200));
+  if (run.has("segmentation.png"))
+    html << section("What was segmented in the first frame (object, table inliers, other clusters; table.yaml)",
+                    pictures(run.path, "segmentation", 640));
   html << section("Tables", tables(run));
   html << metricsSection(run);
   html << "<h2>Warnings and errors in the log <small>(<a href='aom.log'>aom.log</a>)</small></h2>"

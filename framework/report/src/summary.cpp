@@ -32,7 +32,7 @@ std::map<int, int> actionsNotOk(const RunFolder& run, int& total) {
 std::string fileLinks(const RunFolder& run) {
   std::string links;
   for (const char* file : {"metrics.json", "config.yaml", "aom.log", "model.ply", "mesh.ply", "loops.csv", "tasks.csv",
-                           "verdicts.csv", "steps.csv", "derived.yaml", "obb.json"})
+                           "verdicts.csv", "steps.csv", "derived.yaml", "obb.json", "table.yaml"})
     if (run.has(file)) links += std::string(links.empty() ? "" : " · ") + "<a href='" + file + "'>" + file + "</a>";
   return links;
 }

@@ -44,41 +44,6 @@ TEST(ModelFusion, AveragesPositionColourAndNormalPerVoxel) {
   EXPECT_THROW(perception::fuseVoxelGrid({a}, 0.0), InvalidInputError);
 }
 
-// A circle of radius 1 about z seen from (5, 0, 0), outward normals: a point's
-// incidence is acos(n . ray to the camera); only those within 70 deg stay, and
-// each keeps its own colour and pixel.
-TEST(ModelFusion, FacingCameraKeepsThePointsSeenWithinTheIncidenceLimit) {
-  PointCloud cloud;
-  const Eigen::Vector3d camera(5, 0, 0);
-  int expected = 0;
-  for (int degrees = -90; degrees <= 90; degrees += 5) {
-    const double a = degrees * M_PI / 180.0;
-    const Eigen::Vector3f p(float(std::cos(a)), float(std::sin(a)), 0.0f), n = p;
-    cloud.xyz.push_back(p);
-    cloud.normals.push_back(n);
-    cloud.rgb.push_back({std::uint8_t(degrees + 90), 0, 0});
-    cloud.pixel.push_back(degrees);
-    const Eigen::Vector3d ray = (camera - p.cast<double>()).normalized();
-    if (std::acos(ray.dot(n.cast<double>())) <= 70.0 * M_PI / 180.0) ++expected;
-  }
-  const PointCloud kept = perception::facingCamera(cloud, camera, 70.0);
-  ASSERT_EQ(int(kept.size()), expected);
-  EXPECT_GT(expected, 10);
-  EXPECT_LT(expected, int(cloud.size()) - 4);
-  ASSERT_TRUE(kept.consistent());
-  ASSERT_EQ(kept.rgb.size(), kept.size());
-  ASSERT_EQ(kept.pixel.size(), kept.size());
-  for (std::size_t i = 0; i < kept.size(); ++i) {
-    EXPECT_EQ(int(kept.rgb[i].r) - 90, kept.pixel[i]) << "channels stay with their point";
-    const Eigen::Vector3d ray = (camera - kept.xyz[i].cast<double>()).normalized();
-    EXPECT_LE(std::acos(ray.dot(kept.normals[i].cast<double>())), 70.0 * M_PI / 180.0 + 1e-6);
-  }
-  EXPECT_EQ(perception::facingCamera(cloud, camera, 90.0).size(), cloud.size()) << "90: all points";
-  PointCloud bare = cloud;
-  bare.normals.clear();
-  EXPECT_EQ(perception::facingCamera(bare, camera, 30.0).size(), cloud.size()) << "no normals: unchanged";
-}
-
 TEST(ModelFusion, StatisticalOutlierRemovalDropsStrayPoints) {
   PointCloud cloud = grid(40, 0.002);
   for (int i = 0; i < 10; ++i) cloud.xyz.emplace_back(0.04f, 0.04f, 0.05f + 0.02f * float(i));

@@ -33,11 +33,6 @@ const ParamSchema& pipelineSchema() {
     s.integer("non_neighbour_stride", 3, "", "every n-th frame also gets an edge to the frame two ahead").range(1, 100);
     // Model.
     s.real("model_voxel", 0.002, "m", "voxel of the fused model (model.ply)").range(0.0005, 0.05);
-    s.real("model_max_incidence_deg", 70.0, "deg",
-           "points whose surface faces the camera at a steeper angle than this are left out of the fused model (a "
-           "depth sensor's noise grows with the angle: the Kinect's doubles by 70, Nguyen et al. 2012); they still "
-           "count for registration and the voxel map; 90: all points")
-        .range(1.0, 90.0);
     s.real("model_smoothing_radius", 0.006, "m",
            "moving-least-squares radius for the final model (pulls the fused noise shell onto the surface; 0: off)")
         .range(0.0, 0.05);

@@ -58,22 +58,6 @@ PointCloud transformed(const PointCloud& cloud, const Pose3& T) {
   return out;
 }
 
-PointCloud facingCamera(const PointCloud& cloud, const Eigen::Vector3d& camera, double max_incidence_deg) {
-  if (!cloud.hasNormals() || max_incidence_deg >= 90.0) return cloud;
-  const float min_cos = float(std::cos(max_incidence_deg * M_PI / 180.0));
-  const Eigen::Vector3f eye = camera.cast<float>();
-  PointCloud out;
-  for (std::size_t i = 0; i < cloud.size(); ++i) {
-    const Eigen::Vector3f ray = eye - cloud.xyz[i];
-    if (cloud.normals[i].dot(ray) < min_cos * ray.norm() * cloud.normals[i].norm()) continue;
-    out.xyz.push_back(cloud.xyz[i]);
-    if (cloud.hasColors()) out.rgb.push_back(cloud.rgb[i]);
-    out.normals.push_back(cloud.normals[i]);
-    if (cloud.hasPixels()) out.pixel.push_back(cloud.pixel[i]);
-  }
-  return out;
-}
-
 PointCloud fuseVoxelGrid(const std::vector<PointCloud>& clouds, double voxel) {
   if (!(voxel > 0.0)) throw InvalidInputError("fuseVoxelGrid: voxel must be > 0 m; got " + std::to_string(voxel));
   pcl::PointCloud<pcl::PointXYZRGBNormal>::Ptr all(new pcl::PointCloud<pcl::PointXYZRGBNormal>);

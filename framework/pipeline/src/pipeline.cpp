@@ -182,7 +182,7 @@ class Pipeline::Impl {
     if (!model_M_.empty() || !current_ || current_->record.frames.empty()) return;
     const LoopRecord& record = current_->record;
     std::vector<PointCloud> clouds;
-    for (const auto& f : record.frames) clouds.push_back(perception::transformed(fusedPart(f), f.T_L_odometry));
+    for (const auto& f : record.frames) clouds.push_back(perception::transformed(f.object_W, f.T_L_odometry));
     model_M_ = perception::fuseVoxelGrid(clouds, s_.model_voxel);
     result_.T_W_M = record.frames.back().T_L_odometry.inverse();
     ++model_merges_;
@@ -482,12 +482,6 @@ class Pipeline::Impl {
 
   // ------------------------------------------------------------ outer loop
 
-  /// The frame's object points that go into the fused model: those its
-  /// camera saw at no steeper angle than model_max_incidence_deg.
-  PointCloud fusedPart(const FrameRecord& f) const {
-    return perception::facingCamera(f.object_W, f.camera_W, s_.model_max_incidence_deg);
-  }
-
   /// The outlier removal after a loop is merged (pipeline.model_merge_outlier_filter).
   PointCloud removeMergeOutliers(const PointCloud& cloud) const {
     return s_.model_merge_outlier_filter == "local" ? perception::removeLocalOutliers(cloud)
@@ -496,7 +490,7 @@ class Pipeline::Impl {
 
   void mergeLoop(LoopRecord& record, const Pose3& prior_T_M_L) {
     std::vector<PointCloud> clouds;
-    for (const auto& f : record.frames) clouds.push_back(perception::transformed(fusedPart(f), f.T_L));
+    for (const auto& f : record.frames) clouds.push_back(perception::transformed(f.object_W, f.T_L));
     PointCloud partial;
     {
       const PhaseTimer timer(phases_, "merge");

@@ -19,7 +19,6 @@ Settings settingsFrom(const Params& p) {
   s.stance_max_conflict = p.real("stance_max_conflict");
   s.non_neighbour_stride = int(p.integer("non_neighbour_stride"));
   s.model_voxel = p.real("model_voxel");
-  s.model_max_incidence_deg = p.real("model_max_incidence_deg");
   s.model_smoothing_radius = p.real("model_smoothing_radius");
   s.model_smoothing_max_normal_deg = p.real("model_smoothing_max_normal_deg");
   s.model_merge_outlier_filter = p.text("model_merge_outlier_filter");

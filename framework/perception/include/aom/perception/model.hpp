@@ -11,12 +11,6 @@ namespace aom::perception {
 /// Points (and normals) mapped by T.
 PointCloud transformed(const PointCloud& cloud, const Pose3& T);
 
-/// The points whose normal faces `camera` within `max_incidence_deg` (the
-/// angle between the normal and the ray back to the camera); all channels
-/// kept. A cloud without normals, or max_incidence_deg >= 90, is returned
-/// unchanged.
-PointCloud facingCamera(const PointCloud& cloud, const Eigen::Vector3d& camera, double max_incidence_deg);
-
 /// One point per occupied voxel of edge `voxel` (m): the mean position, mean
 /// colour and re-normalised mean normal of the points that fall in it.
 PointCloud fuseVoxelGrid(const std::vector<PointCloud>& clouds, double voxel);

@@ -47,7 +47,6 @@ struct Settings {
   double stance_max_conflict = 0.25;
   int non_neighbour_stride = 3;
   double model_voxel = 0.002;
-  double model_max_incidence_deg = 70.0;
   double model_smoothing_radius = 0.006;
   double model_smoothing_max_normal_deg = 180.0;
   std::string model_merge_outlier_filter = "global";  ///< "global" (removeStatisticalOutliers) or "local" (removeLocalOutliers)

@@ -29,8 +29,8 @@ TEST(EndToEnd, TheMilkBoxIsModelledCompletely) {
             << metrics["wall_s"] << " s\n";
   EXPECT_TRUE(metrics["complete"].get<bool>()) << metrics["stop_reason"];
   EXPECT_GE(metrics["completeness_3mm"].get<double>(), 0.95);
-  for (const char* file : {"model.ply", "mesh.ply", "loops.csv", "tasks.csv", "report.html", "obb.json",
-                           "registration_quality.csv", "model_view_-z.png"})
+  for (const char* file : {"model.ply", "mesh.ply", "model_loops.ply", "loops.csv", "tasks.csv", "report.html",
+                           "obb.json", "registration_quality.csv", "model_view_-z.png"})
     EXPECT_TRUE(fs::exists(out / file)) << file;
 }
 
@@ -84,8 +84,8 @@ TEST(EndToEnd, AKilledRunResumesToTheResultOfAnUninterruptedOne) {
   const CommandResult last = runAom("run --resume " + killed.string());
   ASSERT_EQ(last.exit_code, 0) << last.err;
 
-  for (const char* file : {"model.ply", "loops.csv", "tasks.csv", "registration_quality.csv", "poses.csv",
-                           "truth_poses.csv", "obb.json", "voxel_map_loop1.bin"})
+  for (const char* file : {"model.ply", "model_loops.ply", "loops.csv", "tasks.csv", "registration_quality.csv",
+                           "poses.csv", "truth_poses.csv", "obb.json", "voxel_map_loop1.bin"})
     EXPECT_TRUE(contents(whole / file) == contents(killed / file)) << file << " differs after resuming";
   // mesh.ply is meshed from that same model.ply, but not byte for byte: CGAL's
   // advancing front breaks ties between equal candidate radii by the address

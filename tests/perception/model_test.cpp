@@ -139,6 +139,52 @@ TEST(ModelFusion, LocalOutlierRemovalKeepsSparselySeenSurfaces) {
 
 // Depth noise of 1 mm on a plane and on a sphere (r = 5 cm), 1.5 mm apart:
 // projected onto their local planes the points return to the true surface.
+// Two loops of a 0.15 x 0.15 m plate at z = 0 (points every 1 mm): loop 1's
+// frames saw x <= 0.10 m, loop 2's x >= 0.06 m; the model has a point every
+// 2 mm, 1 mm off the plate (smoothing leaves such offsets), and one 5 cm above.
+TEST(ModelLoopLabels, EachPointGetsTheFirstLoopThatSawItWithinTheRadius) {
+  const auto strip = [](double x0, double x1, double spacing, float z) {
+    std::vector<Eigen::Vector3f> points;
+    for (double x = x0; x <= x1 + 1e-9; x += spacing)
+      for (double y = 0; y <= 0.15 + 1e-9; y += spacing) points.emplace_back(float(x), float(y), z);
+    return points;
+  };
+  const std::vector<std::vector<Eigen::Vector3f>> loops{strip(0.0, 0.10, 0.001, 0.0f), strip(0.06, 0.15, 0.001, 0.0f)};
+  std::vector<Eigen::Vector3f> model = strip(0.0, 0.15, 0.002, 0.001f);
+  model.emplace_back(0.05f, 0.05f, 0.05f);
+  const double radius = 0.004;
+  const std::vector<std::uint8_t> label = perception::firstLoopLabels(model, loops, radius);
+  ASSERT_EQ(label.size(), model.size());
+  // Within the radius of loop 1's edge (x = 0.10, offset 1 mm in z): loop 1; beyond it, loop 2 only.
+  const double reach = std::sqrt(radius * radius - 0.001 * 0.001);
+  std::size_t ones = 0, twos = 0;
+  for (std::size_t i = 0; i + 1 < model.size(); ++i) {
+    const double x = model[i].x();
+    if (x < 0.10 + reach - 1e-4) {
+      EXPECT_EQ(label[i], 1) << "x = " << x;
+      ++ones;
+    } else if (x > 0.10 + reach + 1e-4) {
+      EXPECT_EQ(label[i], 2) << "x = " << x;
+      ++twos;
+    }
+  }
+  EXPECT_GT(ones, 3000u);
+  EXPECT_GT(twos, 1500u);
+  EXPECT_EQ(label.back(), 0) << "a point 5 cm from every loop's frames";
+  // The order of the loops decides: loop 2 first claims everything it saw.
+  const std::vector<std::uint8_t> swapped = perception::firstLoopLabels(model, {loops[1], loops[0]}, radius);
+  for (std::size_t i = 0; i + 1 < model.size(); ++i) {
+    const double x = model[i].x();
+    if (x > 0.06 - reach + 1e-4) {
+      EXPECT_EQ(swapped[i], 1) << "x = " << x;
+    } else if (x < 0.06 - reach - 1e-4) {
+      EXPECT_EQ(swapped[i], 2) << "x = " << x;
+    }
+  }
+  EXPECT_EQ(perception::firstLoopLabels(model, loops, radius), label) << "the same input gave other labels";
+  EXPECT_THROW(perception::firstLoopLabels(model, loops, 0.0), InvalidInputError);
+}
+
 TEST(ModelSmoothing, PullsNoiseOntoTheSurfaceAndKeepsItsShape) {
   std::mt19937 rng(3);
   std::normal_distribution<float> noise(0.0f, 0.001f);

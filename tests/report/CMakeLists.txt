@@ -28,17 +28,22 @@ gtest_discover_tests(aom_report_tests TEST_PREFIX "report." WORKING_DIRECTORY ${
 
 # Headless Chromium opens the pages as a reader would (render_in_chromium.py):
 # no console error, nothing fetched, a first screen that is not blank, a viewer
-# canvas that draws, no page wider than 1280 px. Skipped without Chromium.
+# canvas that draws (on the two-loop run's page coloured by loop, both loops'
+# colours), no page wider than 1280 px. Skipped without Chromium.
 set(cell ${report_fixture}/sweep/cells/default__milk_box_blue__s3/run)
 add_test(NAME report.PagesRenderInHeadlessChromium
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/render_in_chromium.py --shots ${CMAKE_CURRENT_BINARY_DIR}/screenshots
-          ${cell}/report.html:viewer ${report_fixture}/sweep/sweep_report.html ${report_fixture}/compare.html)
+          ${cell}/report.html:viewer ${report_fixture}/sweep/sweep_report.html ${report_fixture}/compare.html
+          ${report_fixture}/two_loops/report.html:viewer=loop)
 set_tests_properties(report.PagesRenderInHeadlessChromium PROPERTIES FIXTURES_REQUIRED report_folders
                      SKIP_RETURN_CODE 77 TIMEOUT 120)
 # The checks themselves: each broken page must fail with the problem it names.
-file(GLOB broken_pages ${CMAKE_CURRENT_SOURCE_DIR}/broken_pages/*.html)
-list(REMOVE_ITEM broken_pages ${CMAKE_CURRENT_SOURCE_DIR}/broken_pages/viewer_draws_nothing.html)
+set(broken ${CMAKE_CURRENT_SOURCE_DIR}/broken_pages)
+file(GLOB broken_pages ${broken}/*.html)
+list(REMOVE_ITEM broken_pages ${broken}/viewer_draws_nothing.html ${broken}/loop_colouring_missing.html
+     ${broken}/loop_colour_not_drawn.html)
 add_test(NAME report.ChromiumChecksCatchBrokenPages
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/render_in_chromium.py --broken ${broken_pages}
-          ${CMAKE_CURRENT_SOURCE_DIR}/broken_pages/viewer_draws_nothing.html:viewer)
+          ${broken}/viewer_draws_nothing.html:viewer ${broken}/loop_colouring_missing.html:viewer=loop
+          ${broken}/loop_colour_not_drawn.html:viewer=loop)
 set_tests_properties(report.ChromiumChecksCatchBrokenPages PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)

@@ -8,9 +8,12 @@ of the screenshot), or a page wider than the window.
 Drives Chromium over the DevTools protocol on a pipe (--remote-debugging-pipe:
 JSON messages ending in NUL on fds 3 and 4), standard library only.
 
-usage: render_in_chromium.py [--shots DIR] [--screens N] [--window 1280x900] PAGE[:viewer] ...
-       render_in_chromium.py --broken PAGE[:viewer] ...
+usage: render_in_chromium.py [--shots DIR] [--screens N] [--window 1280x900] PAGE[:viewer[=loop]] ...
+       render_in_chromium.py --broken PAGE[:viewer[=loop]] ...
   PAGE:viewer  the page must hold a viewer canvas that draws
+  PAGE:viewer=loop  and offer the colouring by loop: it is chosen before the
+               canvas is checked, its legend must show, and every loop holding
+               5 % of the points or more must have its colour on 0.05 % of the canvas
   --broken     the checks' own test: each page must fail with the problem its
                <meta name="aom-expected-problem" content="..."> names
 exit 0: every page passed (--broken: every page failed as expected); 1: not
@@ -174,6 +177,68 @@ MEASURE = """JSON.stringify((() => {
 })())"""
 
 
+LOOP_LEGEND = """JSON.stringify((() => {
+  const legend = document.querySelector('[data-aom-legend="loop"]');
+  const source = document.getElementById('aom-viewer-data');
+  const points = source ? (JSON.parse(source.textContent).points || {}) : {};
+  return {shown: !!legend && !legend.hidden, palette: points.loop_palette || [],
+          loops: [...document.querySelectorAll('[data-aom-loop]')].map((e) => [+e.dataset.aomLoop, +e.dataset.aomPoints])};
+})())"""
+
+
+def choose_colouring(browser, session, colouring):
+    """Picks `colouring` in the viewer's colour menu as a reader would; a problem when it is not offered."""
+    script = ("(() => { const s = document.getElementById('aom-viewer-colour');"
+              " if (!s || ![...s.options].some((o) => o.value === %s)) return false;"
+              " s.value = %s; s.dispatchEvent(new Event('change')); return true; })()" % ((json.dumps(colouring),) * 2))
+    offered = browser.send("Runtime.evaluate", {"expression": script, "returnByValue": True}, session=session)
+    if not offered["result"].get("value"):
+        return ["no '%s' colouring offered in the viewer's colour menu (#aom-viewer-colour)" % colouring]
+    time.sleep(0.3)
+    return []
+
+
+def colour_shares(png, palette, tolerance=40):
+    """The share of the PNG's pixels nearest each palette colour, within `tolerance` (RGB distance;
+    antialiased splat edges blend with the background and fall outside it)."""
+    width, height, rows, channels = png_pixels(png)
+    near, cache = [0] * len(palette), {}
+    for line in rows:
+        for x in range(0, width * channels, channels):
+            pixel = (line[x], line[x + 1], line[x + 2])
+            if pixel not in cache:
+                distances = [sum((pixel[k] - c[k]) ** 2 for k in range(3)) for c in palette]
+                best = min(range(len(palette)), key=distances.__getitem__)
+                cache[pixel] = best if distances[best] <= tolerance ** 2 else None
+            if cache[pixel] is not None:
+                near[cache[pixel]] += 1
+    return [n / float(width * height) for n in near]
+
+
+def loop_colours_drawn(browser, session, clip):
+    """Problems with the colouring by loop: its legend hidden, or a loop's colour missing from the
+    canvas (captured at full scale: a splat of a few pixels keeps its colour inside)."""
+    legend = json.loads(browser.send("Runtime.evaluate", {"expression": LOOP_LEGEND, "returnByValue": True},
+                                     session=session)["result"]["value"])
+    if not legend["shown"] or not legend["loops"]:
+        return ["the loop legend ([data-aom-legend=loop] with a [data-aom-loop] a loop) is not shown by loop"]
+    canvas_png = base64.b64decode(browser.send("Page.captureScreenshot", {"format": "png", "clip": dict(clip, scale=1),
+                                                                          "captureBeyondViewport": True},
+                                               session=session)["data"])
+    shares = colour_shares(canvas_png, legend["palette"])
+    problems, total = [], sum(points for _, points in legend["loops"])
+    for loop, points in legend["loops"]:
+        if loop >= len(legend["palette"]):
+            problems.append("loop %d has no colour in the viewer data's loop_palette" % loop)
+        elif total and points >= 0.05 * total:
+            share = shares[loop]
+            print("  loop %d: %d points, its colour on %.1f %% of the canvas" % (loop, points, 100 * share))
+            if share < 0.0005:
+                problems.append("loop %d's colour rgb%s is on %.2f %% of the viewer canvas (want 0.05 %% or more)" % (
+                    loop, tuple(legend["palette"][loop]), 100 * share))
+    return problems
+
+
 def save_screens_below(browser, session, name, width, height, screens, shots):
     """The screens after the first, for a reader of the screenshots (not checked)."""
     for k in range(1, screens + 1):
@@ -184,7 +249,7 @@ def save_screens_below(browser, session, name, width, height, screens, shots):
             f.write(base64.b64decode(data))
 
 
-def check_page(browser, page, want_viewer, width, height, shots, screens=0):
+def check_page(browser, page, want_viewer, width, height, shots, screens=0, colouring=None):
     problems = []
     target = browser.send("Target.createTarget", {"url": "about:blank"})["targetId"]
     session = browser.send("Target.attachToTarget", {"targetId": target, "flatten": True})["sessionId"]
@@ -199,6 +264,8 @@ def check_page(browser, page, want_viewer, width, height, shots, screens=0):
         problems.append("the page did not finish loading within 30 s")
     loaded_s = time.time() - started
     time.sleep(0.8)  # let the viewer draw its first frame
+    if colouring:
+        problems += choose_colouring(browser, session, colouring)
     measured = json.loads(browser.send("Runtime.evaluate", {"expression": MEASURE, "returnByValue": True},
                                        session=session)["result"]["value"])
     for event in browser.events:
@@ -249,6 +316,8 @@ def check_page(browser, page, want_viewer, width, height, shots, screens=0):
             if shots:
                 with open(os.path.join(shots, name + "_viewer.png"), "wb") as f:
                     f.write(canvas_png)
+            if colouring == "loop" and not any(p.startswith("no 'loop'") for p in problems):
+                problems += loop_colours_drawn(browser, session, clip)
     if shots and screens:
         save_screens_below(browser, session, name, width, height, screens, shots)
     parts = measured["parts"]
@@ -294,13 +363,16 @@ def main():
         browser = Browser(binary, profile)
         try:
             for spec in args.pages:
-                page = spec[:-len(":viewer")] if spec.endswith(":viewer") else spec
+                page, _, viewer = spec.rpartition(":viewer")
+                if not page or viewer not in ("", "=loop"):
+                    page, viewer = spec, None
+                colouring = viewer[1:] if viewer else None
                 if not os.path.isfile(page):
                     print("%s: FAILED: no such page" % page)
                     failed = True
                     continue
-                problems = check_page(browser, page, spec.endswith(":viewer"), width, height, args.shots,
-                                      args.screens)
+                problems = check_page(browser, page, viewer is not None, width, height, args.shots,
+                                      args.screens, colouring)
                 for problem in problems:
                     print("  " + problem)
                 if args.broken:

@@ -3,9 +3,11 @@
 // the page is rebuilt byte for byte from a folder, holds the summary first and
 // nothing fetched, degrades to what an older folder records, and the
 // comparison prints each run's own figures side by side.
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
+#include <iostream>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -20,6 +22,7 @@ namespace fs = std::filesystem;
 const fs::path kFixture = AOM_REPORT_FIXTURE_DIR;
 const fs::path kMilkRun = kFixture / "sweep" / "cells" / "default__milk_box_blue__s3" / "run";
 const fs::path kCerealRun = kFixture / "sweep" / "cells" / "default__cereal_box__s3" / "run";
+const fs::path kTwoLoopRun = kFixture / "two_loops";
 
 /// A copy of a fixture run at TEMP/CELL/run, so its page names it as aom run did.
 fs::path copyOfRun(const TempFolder& temp, const fs::path& run) {
@@ -116,7 +119,8 @@ TEST(RunReport, KeepsTheViewerWithinItsPointBudget) {
 TEST(RunReport, AnOlderFolderGetsThePlotsItsFilesAllow) {
   TempFolder temp("report_older");
   const fs::path run = copyOfRun(temp, kMilkRun);
-  for (const char* file : {"steps.csv", "obb_model.json", "model_truth_distance.ply"}) fs::remove(run / file);
+  for (const char* file : {"steps.csv", "obb_model.json", "model_truth_distance.ply", "model_loops.ply"})
+    fs::remove(run / file);
   const CommandResult result = runAom("report " + run.string());
   ASSERT_EQ(result.exit_code, 0) << result.err;
   const std::string page = readFile(run / "report.html");
@@ -124,6 +128,38 @@ TEST(RunReport, AnOlderFolderGetsThePlotsItsFilesAllow) {
   EXPECT_NE(page.find("Registration fitness per push step"), std::string::npos);
   EXPECT_NE(page.find("no obb_model.json: no box drawn"), std::string::npos);
   EXPECT_EQ(page.find("colour: distance to the truth"), std::string::npos);
+  EXPECT_EQ(page.find("value='loop'"), std::string::npos) << "offered by loop without model_loops.ply";
+}
+
+/// The number after `key` in a PLY header ("element vertex ").
+long headerCount(const std::string& ply, const std::string& key) {
+  const std::size_t at = ply.find(key);
+  return at == std::string::npos ? -1 : std::stol(ply.substr(at + key.size()));
+}
+
+// aom run's model_loops.ply on a two-loop run: a label a model.ply point, both
+// loops among them, and the page colours by them.
+TEST(RunReport, ATwoLoopRunLabelsEveryModelPointWithItsLoop) {
+  ASSERT_EQ(metricsOf(kTwoLoopRun)["loops"].get<int>(), 2) << "the fixture's run (" << kTwoLoopRun << ") made no second loop";
+  const std::string labels = readFile(kTwoLoopRun / "model_loops.ply");
+  const long points = headerCount(readFile(kTwoLoopRun / "model.ply"), "element vertex ");
+  ASSERT_GT(points, 1000);
+  EXPECT_EQ(headerCount(labels, "element vertex "), points) << "not a label a model.ply point";
+  ASSERT_NE(labels.find("property uchar loop\nend_header\n"), std::string::npos);
+  const std::string data = labels.substr(labels.find("end_header\n") + 11);
+  ASSERT_EQ(long(data.size()), points);
+  std::array<long, 3> per_loop{};
+  for (const char c : data) {
+    ASSERT_LE(std::uint8_t(c), 2) << "a label beyond the run's two loops";
+    ++per_loop[std::uint8_t(c)];
+  }
+  std::cout << "labels: " << per_loop[1] << " loop 1, " << per_loop[2] << " loop 2, " << per_loop[0] << " none\n";
+  EXPECT_GT(per_loop[1], points / 2) << "loop 1 saw most of the box";
+  EXPECT_GT(per_loop[2], points / 50) << "the face loop 1 stood on is loop 2's";
+  EXPECT_LT(per_loop[0], points / 100) << "points near no loop's frames";
+  const std::string page = readFile(kTwoLoopRun / "report.html");
+  EXPECT_NE(page.find("<option value='loop'>"), std::string::npos);
+  EXPECT_NE(page.find("data-aom-loop='2' data-aom-points='" + std::to_string(per_loop[2]) + "'"), std::string::npos);
 }
 
 TEST(CompareCommand, PrintsEachRunsFiguresSideBySideAndWritesOnePage) {

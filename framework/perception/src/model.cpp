@@ -317,4 +317,20 @@ void writeHistogramSvg(const std::string& path, const Histogram& before, const H
   if (!out) throw Error("cannot write " + path);
 }
 
+std::vector<std::uint8_t> firstLoopLabels(const std::vector<Eigen::Vector3f>& model,
+                                          const std::vector<std::vector<Eigen::Vector3f>>& loops, double radius) {
+  if (!(radius > 0.0))
+    throw InvalidInputError("firstLoopLabels: radius must be > 0 m; got " + std::to_string(radius));
+  std::vector<std::uint8_t> label(model.size(), 0);
+  for (std::size_t l = 0; l < loops.size(); ++l) {
+    if (loops[l].empty()) continue;
+    const NeighbourGrid grid(loops[l], float(radius));
+    const auto tag = std::uint8_t(std::min<std::size_t>(l + 1, 255));
+    parallelFor(model.size(), [&](std::size_t i) {
+      if (label[i] == 0 && grid.countWithin(model[i], float(radius)) > 0) label[i] = tag;
+    });
+  }
+  return label;
+}
+
 }  // namespace aom::perception

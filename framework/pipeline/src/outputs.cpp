@@ -56,6 +56,17 @@ void Outputs::writeModel(const PointCloud& model_M) const { evaluation::writePly
 
 void Outputs::writeMesh(const TriangleMesh& mesh) const { evaluation::writePly(path("mesh.ply"), mesh); }
 
+void Outputs::writeModelLoops(const std::vector<std::uint8_t>& loop_of_point, double radius_m) const {
+  const std::string file = path("model_loops.ply");
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  out << "ply\nformat binary_little_endian 1.0\ncomment aom: for each model.ply point (same order), the loop (1, 2, ...) "
+         "whose frames first saw it: the first with a point within "
+      << radius_m * 1e3 << " mm of it; 0: none\nelement vertex " << loop_of_point.size()
+      << "\nproperty uchar loop\nend_header\n";
+  out.write(reinterpret_cast<const char*>(loop_of_point.data()), std::streamsize(loop_of_point.size()));
+  if (!out) throw Error("cannot write '" + file + "'; check that the run folder exists and is writable");
+}
+
 void Outputs::writeObb(const Obb& obb) const {
   std::ofstream out = openFor(path("obb.json"), false);
   const Eigen::Matrix4d T = obb.T_W_B.matrix();

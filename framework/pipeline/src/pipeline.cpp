@@ -77,6 +77,17 @@ std::vector<Eigen::Vector3f> surroundings(const RgbdFrame& frame, const Eigen::V
   return points;
 }
 
+/// The frames' object points in the model frame: T_M_L * T_L (the chained
+/// odometry's T_L when `odometry`).
+std::vector<Eigen::Vector3f> framePointsInM(const std::vector<FrameRecord>& frames, const Pose3& T_M_L, bool odometry) {
+  std::vector<Eigen::Vector3f> out;
+  for (const FrameRecord& f : frames) {
+    const Eigen::Affine3f T = (T_M_L * (odometry ? f.T_L_odometry : f.T_L)).cast<float>();
+    for (const Eigen::Vector3f& p : f.object_W.xyz) out.push_back(T * p);
+  }
+  return out;
+}
+
 }  // namespace
 
 /// The loop being recorded: what a checkpoint in the middle of a loop holds.
@@ -703,7 +714,19 @@ class Pipeline::Impl {
       }
     }
     outputs_.writeModel(result.model_M);
+    writeModelLoops(result.model_M);
     outputs_.writeObb(loops_.empty() ? Obb{} : loops_.back().obb);
+  }
+
+  /// model_loops.ply: the merged loop whose frames first saw each model point
+  /// (a frame point within two model voxels, in the model frame).
+  void writeModelLoops(const PointCloud& model_M) const {
+    std::vector<std::vector<Eigen::Vector3f>> seen_M;
+    for (const LoopRecord& loop : loops_) seen_M.push_back(framePointsInM(loop.frames, loop.T_M_L, false));
+    if (loops_.empty() && current_ && !model_M.empty())  // keepFramesOfFirstLoop: loop 1 as registered so far
+      seen_M.push_back(framePointsInM(current_->record.frames, Pose3::Identity(), true));
+    const double radius = 2 * s_.model_voxel;
+    outputs_.writeModelLoops(perception::firstLoopLabels(model_M.xyz, seen_M, radius), radius);
   }
 
   // ------------------------------------------------------------ checkpoints

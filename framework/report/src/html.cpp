@@ -55,6 +55,7 @@ const char* pageStyle() {
          ".figures div b{display:block;font-size:18px}.figures div span{font-size:11.5px;color:#555}"
          ".viewer{flex:1 1 520px;min-width:0;border:1px solid #ddd;border-radius:6px;padding:6px}"
          "#aom-viewer{height:340px;width:100%;position:relative}#aom-viewer canvas{display:block}"
+         ".swatch{white-space:nowrap}.swatch i{display:inline-block;width:10px;height:10px;margin:0 4px 0 0;border-radius:2px}"
          ".controls{font-size:12.5px;display:flex;flex-wrap:wrap;gap:4px 12px;align-items:center;margin-bottom:4px}"
          ".plots{display:flex;flex-wrap:wrap;gap:8px 24px}.plots svg{max-width:100%;height:auto}"
          ".pictures{display:flex;flex-wrap:wrap;gap:8px}figure{margin:0}figcaption{font-size:11px;color:#555}"

@@ -182,7 +182,46 @@ std::string numbers(const double* values, std::size_t n, int decimals) {
 struct ViewerData {
   std::string json, points_note, mesh_note;
   bool distances = false, mesh = false, obb = false;
+  std::vector<std::size_t> points_of_loop;  ///< model.ply's points by label (0: near no loop); empty: no model_loops.ply
 };
+
+/// Loop colours: Okabe and Ito's qualitative palette (told apart with the
+/// common colour-vision deficiencies), repeating after seven; 0 grey.
+std::array<int, 3> loopColour(std::size_t loop) {
+  static const std::array<std::array<int, 3>, 7> kPalette{
+      {{0, 114, 178}, {230, 159, 0}, {0, 158, 115}, {204, 121, 167}, {86, 180, 233}, {213, 94, 0}, {240, 228, 66}}};
+  return loop == 0 ? std::array<int, 3>{150, 150, 150} : kPalette[(loop - 1) % kPalette.size()];
+}
+
+/// model_loops.ply's loop of each model.ply point; empty without the file.
+std::vector<std::uint8_t> loopLabels(const RunFolder& run, std::size_t points) {
+  if (!run.has("model_loops.ply")) return {};
+  const fs::path file = run.path / "model_loops.ply";
+  const PlyContent loops = readPly(file, "loop");
+  if (loops.scalar.size() != points)
+    throw Error(file.string() + ": " + std::to_string(loops.scalar.size()) + " values of the vertex property 'loop' for the " +
+                std::to_string(points) + " points of model.ply; they must match point for point: delete it to show no "
+                "colouring by loop (aom run writes it with model.ply)");
+  std::vector<std::uint8_t> labels;
+  labels.reserve(points);
+  for (const float loop : loops.scalar) labels.push_back(std::uint8_t(std::clamp(loop, 0.0f, 255.0f)));
+  return labels;
+}
+
+/// "loop" (each shown point's label, a byte) and "loop_palette" (a colour per label).
+void loopJson(std::ostream& j, const std::vector<std::uint8_t>& labels, std::size_t stride, ViewerData& d) {
+  for (const std::uint8_t loop : labels) {
+    if (loop >= d.points_of_loop.size()) d.points_of_loop.resize(loop + 1u, 0);
+    ++d.points_of_loop[loop];
+  }
+  if (d.points_of_loop.size() < 2) d.points_of_loop.resize(2, 0);  // loop 1 in the legend even for an empty model
+  j << ",\"loop\":\"" << base64Of(everyKth(labels, stride)) << "\",\"loop_palette\":[";
+  for (std::size_t loop = 0; loop < d.points_of_loop.size(); ++loop) {
+    const auto c = loopColour(loop);
+    j << (loop ? "," : "") << "[" << c[0] << "," << c[1] << "," << c[2] << "]";
+  }
+  j << "]";
+}
 
 /// Each shown point's distance to the truth as one byte (kDistanceStepMm steps).
 std::string distanceBytes(const RunFolder& run, std::size_t points, std::size_t stride) {
@@ -209,6 +248,8 @@ void pointsJson(std::ostream& j, const RunFolder& run, const PlyContent& model, 
     << fixed(pointSize(obb, q, xyz.size()), 5);
   d.distances = run.has("model_truth_distance.ply");
   if (d.distances) j << ",\"distance\":\"" << distanceBytes(run, model.xyz.size(), stride) << "\"";
+  const std::vector<std::uint8_t> labels = loopLabels(run, model.xyz.size());
+  if (run.has("model_loops.ply")) loopJson(j, labels, stride, d);
   j << "}";
   d.points_note = std::to_string(xyz.size()) + " of " + std::to_string(model.xyz.size()) + " points" +
                   (stride > 1 ? " (every " + std::to_string(stride) + "th)" : "");
@@ -275,6 +316,23 @@ std::string distanceLegend() {
   return svg.str();
 }
 
+/// A swatch and a count a loop; shown while the points are coloured by loop.
+std::string loopLegend(const std::vector<std::size_t>& points_of_loop) {
+  std::ostringstream html;
+  html << "<span data-aom-legend='loop' hidden>";
+  for (std::size_t loop = 1; loop < points_of_loop.size(); ++loop) {
+    const auto c = loopColour(loop);
+    html << "<span class=swatch data-aom-loop='" << loop << "' data-aom-points='" << points_of_loop[loop]
+         << "'><i style='background:rgb(" << c[0] << "," << c[1] << "," << c[2] << ")'></i>loop " << loop << " ("
+         << points_of_loop[loop] << " points)</span> ";
+  }
+  if (points_of_loop[0] > 0)
+    html << "<span class=swatch><i style='background:rgb(150,150,150)'></i>near no loop's frames (" << points_of_loop[0]
+         << ")</span>";
+  html << "<br></span>";
+  return html.str();
+}
+
 std::string checkbox(const std::string& id, const std::string& label, bool checked) {
   return "<label><input type=checkbox id='aom-viewer-" + id + "'" + (checked ? " checked" : "") + "> " + label + "</label>";
 }
@@ -290,9 +348,11 @@ std::string viewerSection(const RunFolder& run) {
   if (d.obb) html << checkbox("obb", "OBB", true);
   html << "<select id='aom-viewer-colour' aria-label='point colours'>";
   if (d.distances) html << "<option value='distance'>colour: distance to the truth</option>";
+  if (!d.points_of_loop.empty()) html << "<option value='loop'>colour: the loop that first saw it</option>";
   html << "<option value='model'>colour: the model's own</option></select><button id='aom-viewer-home'>reset view</button>"
        << "</div><div id='aom-viewer'></div><div class=meta>";
-  if (d.distances) html << distanceLegend() << "<br>";
+  if (d.distances) html << "<span data-aom-legend='distance'>" << distanceLegend() << "<br></span>";
+  if (!d.points_of_loop.empty()) html << loopLegend(d.points_of_loop);
   html << "drag: orbit · wheel: zoom · right-drag: pan" << (d.obb ? "" : " · no obb_model.json: no box drawn")
        << "</div></div>\n<script type='application/json' id='aom-viewer-data'>" << d.json << "</script>\n<script>"
        << viewerScript() << "</script>\n";

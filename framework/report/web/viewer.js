@@ -24,20 +24,29 @@ function positions(encoded, origin, scale) {
   return xyz;
 }
 
+// Colour bytes are sRGB (the camera's, the legends'); three.js takes vertex
+// colours as linear and encodes its output as sRGB, so they are decoded first
+// and the canvas shows the bytes the legends show.
+const LINEAR = Float32Array.from({ length: 256 }, (_, i) => {
+  const c = i / 255;
+  return c <= 0.04045 ? c / 12.92 : ((c + 0.055) / 1.055) ** 2.4;
+});
+
 function rgbColours(encoded) {
   const rgb = bytes(encoded);
   const out = new Float32Array(rgb.length);
-  for (let i = 0; i < rgb.length; ++i) out[i] = rgb[i] / 255;
+  for (let i = 0; i < rgb.length; ++i) out[i] = LINEAR[rgb[i]];
   return out;
 }
 
-// The same ramp as the legend the page draws (viewer.cpp: kDistanceRamp).
+// One byte a point indexing a colour table: the distance ramp the page's legend
+// draws (viewer.cpp: distanceRamp), or the loop palette (loopColour).
 function rampColours(encoded, ramp) {
   const steps = bytes(encoded);
   const out = new Float32Array(steps.length * 3);
   for (let i = 0; i < steps.length; ++i) {
     const c = ramp[Math.min(steps[i], ramp.length - 1)];
-    out.set([c[0] / 255, c[1] / 255, c[2] / 255], 3 * i);
+    out.set([LINEAR[c[0]], LINEAR[c[1]], LINEAR[c[2]]], 3 * i);
   }
   return out;
 }
@@ -47,6 +56,7 @@ function pointCloud(data) {
   geometry.setAttribute('position', new BufferAttribute(positions(data.points.xyz, data.origin, data.scale), 3));
   const colours = { model: rgbColours(data.points.rgb) };
   if (data.points.distance) colours.distance = rampColours(data.points.distance, data.ramp);
+  if (data.points.loop) colours.loop = rampColours(data.points.loop, data.points.loop_palette);
   geometry.setAttribute('color', new BufferAttribute(colours[data.points.distance ? 'distance' : 'model'], 3));
   const size = Math.max(data.points.size_m, 1e-4);
   const points = new Points(geometry, new PointsMaterial({ size, vertexColors: true, sizeAttenuation: true }));
@@ -70,6 +80,11 @@ function obbLines(obb) {
   lines.matrixAutoUpdate = false;
   lines.matrix.fromArray(obb.T_M_B_column_major);
   return lines;
+}
+
+// Only the legend of the colouring shown (data-aom-legend: distance, loop).
+function showLegend(colouring) {
+  for (const legend of document.querySelectorAll('[data-aom-legend]')) legend.hidden = legend.dataset.aomLegend !== colouring;
 }
 
 function bind(id, event, action) {
@@ -97,10 +112,14 @@ function start() {
   if (data.points) {
     const cloud = pointCloud(data);
     shown.points = cloud.points;
-    bind('aom-viewer-colour', 'change', (e) => {
-      cloud.points.geometry.setAttribute('color', new BufferAttribute(cloud.colours[e.value], 3));
-      draw();
-    });
+    const colour = (name) => {
+      if (!cloud.colours[name]) return;
+      cloud.points.geometry.setAttribute('color', new BufferAttribute(cloud.colours[name], 3));
+      showLegend(name);
+    };
+    const select = document.getElementById('aom-viewer-colour');
+    if (select) colour(select.value);  // a reload may keep the reader's last choice
+    bind('aom-viewer-colour', 'change', (e) => { colour(e.value); draw(); });
   }
   if (data.mesh) shown.mesh = triangleMesh(data);
   if (data.obb) shown.obb = obbLines(data.obb);

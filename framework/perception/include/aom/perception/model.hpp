@@ -2,6 +2,7 @@
 // Model building from registered clouds: into the model frame, voxel-grid
 // fusion (averaging position, colour and normal), statistical outlier
 // removal. PCL stays in the .cpp files.
+#include <cstdint>
 #include <vector>
 
 #include <aom/types.hpp>
@@ -38,5 +39,13 @@ PointCloud removeStatisticalOutliers(const PointCloud& cloud, int neighbours = 2
 /// compares every point with the whole cloud's spacing and thins it out.
 /// Channels of the kept points are copied unchanged.
 PointCloud removeLocalOutliers(const PointCloud& cloud, int neighbours = 20, double std_ratio = 2.0);
+
+/// For each point of `model`, the first of `loops` (counted from 1) with a
+/// point within `radius` (m) of it: which loop's frames first saw that part of
+/// the surface (model_loops.ply). 0 when no loop has a point that close; a loop
+/// after the 255th counts as the 255th. Deterministic (each label is its own
+/// point's); throws InvalidInputError unless radius > 0.
+std::vector<std::uint8_t> firstLoopLabels(const std::vector<Eigen::Vector3f>& model,
+                                          const std::vector<std::vector<Eigen::Vector3f>>& loops, double radius);
 
 }  // namespace aom::perception

@@ -1,9 +1,11 @@
 #pragma once
 // The run folder's files that come from the pipeline alone (no ground
-// truth): model.ply, mesh.ply, obb.json, loops.csv (the method's Table 1),
+// truth): model.ply, mesh.ply, model_loops.ply (which loop first saw each
+// model point), obb.json, loops.csv (the method's Table 1),
 // tasks.csv, steps.csv (every push's registration), registration_quality.csv with its pictures (Fig. 6), and the
 // voxel map of every loop. Each is rewritten or appended as soon as its data
 // exists, so a run that fails half way leaves everything up to that point.
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -41,6 +43,9 @@ class Outputs {
 
   void writeModel(const PointCloud& model_M) const;
   void writeMesh(const TriangleMesh& mesh) const;
+  /// model_loops.ply: one uchar property `loop` a vertex, in model.ply's order
+  /// (perception::firstLoopLabels; `radius_m` is named in its comment).
+  void writeModelLoops(const std::vector<std::uint8_t>& loop_of_point, double radius_m) const;
   void writeObb(const Obb& obb) const;
   void writeLoopRow(const LoopRecord& loop) const;
   void writeTasks(int loop, const std::vector<planning::CandidateEvaluation>& candidates) const;

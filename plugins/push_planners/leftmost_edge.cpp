@@ -43,6 +43,7 @@
 #include <aom/push_planner.hpp>
 
 #include "push_scale.hpp"
+#include "round_footprint.hpp"
 
 namespace aom::plugins {
 namespace {
@@ -180,6 +181,7 @@ class LeftmostEdge final : public PushPlanner {
     out.put(anchor_loop_);
     out.put(last_shift_);
     out.put(push_height_), out.put(push_distance_), out.put(edge_inset_);
+    out.put(round_stance_);
   }
   void onRestoreState(StateReader& in) override {
     carried_.reset();
@@ -195,6 +197,7 @@ class LeftmostEdge final : public PushPlanner {
     in.get(anchor_loop_);
     in.get(last_shift_);
     in.get(push_height_), in.get(push_distance_), in.get(edge_inset_);
+    in.get(round_stance_);
   }
 
   PushPlan doPlan(const RgbdFrame& frame, const PointCloud& object_W, const PushHistory& history) override {
@@ -210,17 +213,24 @@ class LeftmostEdge final : public PushPlanner {
     carried_.reset();
     last_corrective_ = false;
     const ObjectView view = look(frame, object_W);
-    const Segment face = fitLeftFace(frame, view);
-    const Footprint footprint = footprintOf(view, face);
-    if (history.step == 0 || push_height_ <= 0.0) scaleToStance(view, footprint);  // > 0 once derived
+    const bool stance_starts = history.step == 0 || push_height_ <= 0.0;  // push_height_ > 0 once derived
+    if (stance_starts) round_stance_ = looksRound(view);
+    const std::optional<RoundFootprint> round = round_stance_ ? roundOf(view) : std::nullopt;
+    std::optional<Segment> face;
+    const Footprint footprint = round ? circleFootprint(*round) : footprintOf(view, face.emplace(fitLeftFace(frame, view)));
+    if (stance_starts) scaleToStance(view, footprint);
     const std::string anchored = updateAnchor(footprint, history);
-    PushPlan plan = methodPush(frame, view, face, footprint, history, previous, after_correction);
+    PushPlan plan = round ? rimPushPlan(frame, view, *round)
+                          : methodPush(frame, view, *face, footprint, history, previous, after_correction);
     // The drift this push would leave, assuming the object moves about as far as
     // the last push moved it (the milk box: 25-45 mm a push), along the push.
     const Eigen::Vector2d after = footprint.centre + last_shift_ * plan.action.direction_W.head<2>();
     const double drift = (footprint.centre - *anchor_).norm(), predicted = (after - *anchor_).norm();
-    if (predicted > max_drift_)
-      if (std::optional<PushPlan> back = correct(view, face, footprint, drift, predicted)) plan = *back;
+    if (predicted > max_drift_) {
+      std::optional<PushPlan> back = round ? correctRound(*round, plan, drift, predicted)
+                                           : correct(view, *face, footprint, drift, predicted);
+      if (back) plan = *back;
+    }
     plan.reason += "; " + (anchored.empty() ? "" : anchored + ", ") + "drift " + fixed(1000 * drift, 0) + " mm, " +
                    fixed(1000 * predicted, 0) + " mm after the method's push (max_drift " +
                    fixed(1000 * max_drift_, 0) + " mm)";
@@ -247,6 +257,129 @@ class LeftmostEdge final : public PushPlanner {
         {"push_height", &scale.height}, {"push_distance", &scale.distance}, {"edge_inset", &scale.inset}};
     for (const auto& [key, setting] : settings)
       if (setting->derived) context().reportDerived(key, fixed(1000 * setting->value, 0) + " mm", setting->reason);
+  }
+
+  // --- a round footprint (round_footprint.hpp) -----------------------------------
+
+  /// Whether this stance stands on a round footprint; said once per stance in derived.yaml.
+  bool looksRound(const ObjectView& view) const {
+    std::string why;
+    const std::optional<RoundFootprint> round = fitRound(view, why);
+    context().reportDerived("footprint", round ? "round" : "faces",
+                            round ? round->describe() + ": pushed along a tangent inside the rim, so the finger's "
+                                                        "friction turns it"
+                                  : "not round: " + why + "; pushed into the face at its left edge");
+    return round.has_value();
+  }
+
+  std::optional<RoundFootprint> fitRound(const ObjectView& view, std::string& why) const {
+    std::vector<Eigen::Vector2d> xy, normals;
+    for (const std::size_t i : sidePoints(view)) {
+      xy.push_back(view.points[i].head<2>());
+      if (!view.normals.empty()) normals.push_back(view.normals[i].head<2>());
+    }
+    RoundnessRule rule;
+    rule.max_rms = fit_tolerance_;
+    rule.min_points = min_points_;
+    return fitRoundFootprint(xy, normals, principalHalfExtents(view), rule, why);
+  }
+
+  /// Half the 1-99 % extents of the points above the table band along their principal axes.
+  static Eigen::Vector2d principalHalfExtents(const ObjectView& view) {
+    std::vector<Eigen::Vector2d> xy;
+    for (const auto& p : view.points)
+      if (p.z() >= 0.1 * view.top) xy.push_back(p.head<2>());
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    for (const auto& q : xy) mean += q / double(xy.size());
+    Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
+    for (const auto& q : xy) scatter += (q - mean) * (q - mean).transpose();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> solver(scatter);
+    Eigen::Vector2d half;
+    for (int k = 0; k < 2; ++k) {
+      std::vector<double> along;
+      for (const auto& q : xy) along.push_back((q - mean).dot(solver.eigenvectors().col(k)));
+      half[k] = 0.5 * (quantile(along, 0.99) - quantile(along, 0.01));
+    }
+    return half;
+  }
+
+  /// This call's circle; when the view no longer shows one, the face push stands in.
+  std::optional<RoundFootprint> roundOf(const ObjectView& view) const {
+    std::string why;
+    std::optional<RoundFootprint> round = fitRound(view, why);
+    if (!round) log().debug("the round footprint does not fit this view (" + why + "); pushing the left face");
+    return round;
+  }
+
+  static Footprint circleFootprint(const RoundFootprint& round) {
+    Footprint footprint;
+    footprint.centre = round.centre;
+    footprint.half[0] = footprint.half[1] = round.radius;
+    return footprint;
+  }
+
+  PushAction rimAction(const RimPush& push, double height) const {
+    PushAction action;
+    action.contact_W = {push.contact.x(), push.contact.y(), height};
+    action.direction_W = {push.direction.x(), push.direction.y(), 0.0};
+    action.distance = push_distance_;
+    return action;
+  }
+
+  /// Turning sense of the rim push at the rim's image-left point, running away from the camera.
+  double rimSense(const ObjectView& view, const RoundFootprint& round, double angle) const {
+    const Eigen::Vector2d outward(std::cos(angle), std::sin(angle));
+    const Eigen::Vector2d away = round.centre + round.radius * outward - view.camera_W.head<2>();
+    return cross2(outward, away) >= 0.0 ? 1.0 : -1.0;
+  }
+
+  /// The rim's point furthest left in the image at `height` (rad about the centre, 1 deg steps).
+  static double leftRimAngle(const RgbdFrame& frame, const RoundFootprint& round, double height) {
+    double best = 0.0, best_column = std::numeric_limits<double>::infinity();
+    for (int degree = 0; degree < 360; ++degree) {
+      const double a = degree * kDeg;
+      const Eigen::Vector2d xy = round.centre + round.radius * Eigen::Vector2d(std::cos(a), std::sin(a));
+      if (const double c = column(frame, {xy.x(), xy.y(), height}); c < best_column) best_column = c, best = a;
+    }
+    return best;
+  }
+
+  /// The round body's push: along the tangent at its image-left rim point, away from the camera.
+  PushPlan rimPushPlan(const RgbdFrame& frame, const ObjectView& view, const RoundFootprint& round) const {
+    const double height = pushHeight(view);
+    const double angle = leftRimAngle(frame, round, height);
+    const std::vector<RimPush> pushes = rimPushesAround(round, angle, rimSense(view, round, angle), edge_inset_);
+    PushPlan plan;
+    plan.rechosen = true;
+    plan.action = rimAction(pushes.front(), height);
+    plan.reason = "round footprint (" + round.describe() + "): along the tangent at its image-left rim, " +
+                  fixed(1000 * edge_inset_, 0) + " mm inside it, away from the camera, at " + fixed(1000 * height, 0) +
+                  " mm";
+    if (const std::string reach = unreachable(plan.action); !reach.empty()) {
+      std::vector<std::pair<std::string, PushAction>> others;
+      for (std::size_t i = 1; i < pushes.size(); ++i)
+        others.push_back({"the rim " + std::string(i <= 2 ? "20" : "40") + " deg round", rimAction(pushes[i], height)});
+      replaceUnreachable(plan, reach, others);
+    }
+    return plan;
+  }
+
+  /// Back towards the anchor along a tangent that turns the body the same way,
+  /// when that ends nearer the anchor and is reachable.
+  std::optional<PushPlan> correctRound(const RoundFootprint& round, const PushPlan& method, double drift,
+                                       double predicted) {
+    const double sense = cross2(method.action.contact_W.head<2>() - round.centre, method.action.direction_W.head<2>());
+    PushPlan plan;
+    plan.rechosen = true;
+    plan.action = rimAction(rimPushAlong(round, *anchor_ - round.centre, sense, edge_inset_), method.action.contact_W.z());
+    const Eigen::Vector2d after = round.centre + last_shift_ * plan.action.direction_W.head<2>();
+    if (!((after - *anchor_).norm() < predicted) || !unreachable(plan.action).empty()) return std::nullopt;
+    plan.reason = "chosen anew: drift correction: the round footprint's centre is " + fixed(1000 * drift, 0) +
+                  " mm from where the loop started and the rim push would leave it " + fixed(1000 * predicted, 0) +
+                  " mm away, beyond max_drift = " + fixed(1000 * max_drift_, 0) +
+                  " mm; along the tangent that points back towards the start";
+    last_corrective_ = true;
+    return plan;
   }
 
   /// The method's choice: the carried push while it works, else the left face anew.
@@ -798,6 +931,7 @@ class LeftmostEdge final : public PushPlanner {
   const Arm* arm_ = nullptr;
   std::optional<PushAction> carried_;  // the push planned last, carried by the next call's motion
   bool last_corrective_ = false;       // the push planned last corrected the drift: the next one is chosen anew
+  bool round_stance_ = false;          // this stance's footprint is round (looksRound at its first view)
   std::optional<Eigen::Vector2d> anchor_;       // footprint centre where the loop started
   std::optional<Eigen::Vector2d> last_centre_;  // footprint centre at the last call
   int anchor_loop_ = 0;                         // history.loop the anchor belongs to

@@ -216,7 +216,9 @@ class IcpColorPointToPlane final : public Registration {
     // Two levels suffice from an identity guess 10 deg / 3.5 cm off (the push
     // loop); the fine level's tolerances sit at the jitter of colour-guided
     // pairs (~1e-4 rad per update), far below the error (~0.1 deg, 0.3 mm).
-    declareIcpSettings(s, {{0.012, 0.004}, {0.04, 0.01}, {15, 20}, 3000, 0, 2e-4, 1e-4});
+    // A quarter of a standard deviation: where the milk box's fine level meets
+    // the tolerances above (the default run's levels end at 0.15-0.5).
+    declareIcpSettings(s, {{0.012, 0.004}, {0.04, 0.01}, {15, 20}, 3000, 0, 2e-4, 1e-4, 0.25});
     s.flag("use_color", true, "weight and reject correspondences by colour similarity (off: geometry only)");
     s.real("color_sigma", 0.1, "", "colour distance (RGB in [0, 1], divided by sqrt 3) at which a pair's weight "
                                    "falls to exp(-1/2)")
@@ -279,7 +281,8 @@ class IcpColorPointToPlane final : public Registration {
         matchLevel(clouds, at, level.max_distance, rules_, &equations);
       };
       converged = gaussNewtonLevel(accumulate, clouds.pivot, level.iterations, scale * settings_.rotation_tolerance,
-                                   scale * settings_.translation_tolerance, false, T, iterations);
+                                   scale * settings_.translation_tolerance, false, T, iterations,
+                                   settings_.update_sigma_tolerance);
     }
     const std::vector<Match> matches = matchLevel(clouds, T, settings_.levels.back().max_distance, rules_, nullptr);
     return guarded(finishResult(clouds.source, targetWithNormals(clouds, matches), matches, T, converged, iterations,

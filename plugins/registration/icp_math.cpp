@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
@@ -16,6 +17,13 @@ Vector6d NormalEquations::solve() const {
   A.diagonal().array() += 1e-9 * (A.trace() / 6.0) + 1e-15;
   const Vector6d step = -A.ldlt().solve(g);
   return step.allFinite() ? step : Vector6d::Zero();
+}
+
+double updateSigmas(const NormalEquations& equations, const Vector6d& step) {
+  const double variance = equations.weight > 0.0 ? equations.energy / equations.weight : 0.0;
+  if (!(variance > 0.0)) return std::numeric_limits<double>::infinity();
+  const double squared = step.dot(equations.symmetric() * step) / variance;
+  return std::isfinite(squared) ? std::sqrt(std::max(0.0, squared)) : std::numeric_limits<double>::infinity();
 }
 
 Pose3 orthonormalized(const Pose3& T) {

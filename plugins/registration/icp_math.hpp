@@ -89,10 +89,15 @@ Pose3 orthonormalized(const Pose3& T);
 /// rises while pairs are being gained and the rule stopped it 11 deg short).
 /// Both endings count as converged; reaching `max_iterations` or finding
 /// fewer than 6 terms does not.
+/// sqrt(step^T H step / (energy / weight)): the update in standard deviations
+/// of the pose the equations determine (residuals taken as independent).
+double updateSigmas(const NormalEquations& equations, const Vector6d& step);
+
+/// With `sigma_tolerance` > 0 a level also ends when updateSigmas() falls below it.
 template <class Accumulate>
 bool gaussNewtonLevel(const Accumulate& accumulate, const Eigen::Vector3d& pivot, int max_iterations,
                       double rotation_tolerance, double translation_tolerance, bool stop_when_energy_rises, Pose3& T,
-                      int& iterations) {
+                      int& iterations, double sigma_tolerance = 0.0) {
   double previous_energy = std::numeric_limits<double>::infinity();
   Pose3 previous_T = T;
   for (int it = 0; it < max_iterations; ++it) {
@@ -110,6 +115,7 @@ bool gaussNewtonLevel(const Accumulate& accumulate, const Eigen::Vector3d& pivot
     T = applyStep(T, step, pivot);
     ++iterations;
     if (step.head<3>().norm() < rotation_tolerance && step.tail<3>().norm() < translation_tolerance) return true;
+    if (sigma_tolerance > 0.0 && updateSigmas(equations, step) < sigma_tolerance) return true;
   }
   return false;
 }

@@ -59,6 +59,12 @@ void declareIcpSettings(ParamSchema& s, const LevelDefaults& d) {
   s.real("rotation_tolerance", d.rotation_tolerance, "rad", "a level ends when an update rotates less than this ...")
       .range(0.0, 0.1);
   s.real("translation_tolerance", d.translation_tolerance, "m", "... and translates less than this").range(0.0, 0.1);
+  s.real("update_sigma_tolerance", d.update_sigma_tolerance, "sd",
+         "a level also ends when an update moves the pose by less than this many standard deviations of the pose "
+         "its pairs determine (the update's Mahalanobis norm: J^T J over the mean squared residual); colour-guided "
+         "pairs keep a motion only colour holds (a can about its axis) creeping by their own resolution, above "
+         "rotation_tolerance, for as long as the level runs; 0: off")
+      .range(0.0, 10.0);
   s.integer("min_points", 10, "points",
             "fewer finite points than this in either cloud: no alignment is tried, converged = false")
       .range(3, 1000000);
@@ -87,6 +93,7 @@ IcpSettings readIcpSettings(const Params& p) {
   if (p.has("normal_neighbours")) settings.normal_neighbours = int(p.integer("normal_neighbours"));
   settings.rotation_tolerance = p.real("rotation_tolerance");
   settings.translation_tolerance = p.real("translation_tolerance");
+  settings.update_sigma_tolerance = p.real("update_sigma_tolerance");
   settings.min_points = std::size_t(p.integer("min_points"));
   settings.acceptance = readAcceptance(p);
   return settings;

@@ -23,6 +23,7 @@ struct IcpSettings {
   int normal_neighbours = 10;
   double rotation_tolerance = 0.0;     ///< rad
   double translation_tolerance = 0.0;  ///< m
+  double update_sigma_tolerance = 0.0; ///< standard deviations; 0: off
   std::size_t min_points = 0;
   Acceptance acceptance;
 };
@@ -35,11 +36,12 @@ struct LevelDefaults {
   std::int64_t normal_neighbours = 10;  ///< 0: the plugin has no such parameter
   double rotation_tolerance = 1e-5;     ///< rad
   double translation_tolerance = 1e-5;  ///< m
+  double update_sigma_tolerance = 0.0;  ///< 0: off
 };
 
 /// Declares voxel_sizes, max_correspondence_distances, max_iterations,
 /// source_budget, normal_neighbours (unless its default is 0), rotation_tolerance,
-/// translation_tolerance, min_points, min_fitness, degeneracy_threshold.
+/// translation_tolerance, update_sigma_tolerance, min_points, min_fitness, degeneracy_threshold.
 void declareIcpSettings(ParamSchema& schema, const LevelDefaults& defaults);
 
 /// Reads them back; the three level lists must have one entry per level and

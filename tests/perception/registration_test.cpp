@@ -100,7 +100,7 @@ void expectFiniteRigid(const RegistrationResult& r) {
 
 struct LoopErrors {
   std::vector<double> rotation_deg, translation_m, milliseconds;
-  int not_converged = 0;
+  int not_converged = 0, iterations = 0;
 };
 
 /// Every consecutive pair of the loop, source b = i + 1 onto target a = i.
@@ -116,6 +116,7 @@ LoopErrors alignLoop(Registration& registration, bool identity_guess) {
     errors.rotation_deg.push_back(rotationErrorDeg(r.T_target_source, truth));
     errors.translation_m.push_back(translationError(r.T_target_source, truth));
     if (!r.converged) ++errors.not_converged;
+    errors.iterations += r.iterations;
   }
   return errors;
 }
@@ -147,6 +148,24 @@ TEST(IcpColorPointToPlane, RotationLoopFromAGuessFiveDegreesOffIsWithinHalfADegr
   // Colour-guided pairs jitter by ~1e-4 rad per update: a pair may reach the
   // iteration cap above the tolerance although it is as accurate as the rest.
   EXPECT_LE(e.not_converged, 2);
+}
+
+// Colour-guided pairs keep a motion only colour holds creeping by about their
+// own resolution; update_sigma_tolerance ends a level once an update is a
+// small share of the pose's own uncertainty. Without it the same pairs end
+// later or at the iteration cap, no more accurate.
+TEST(IcpColorPointToPlane, UpdatesBelowTheirUncertaintyEndALevelWithoutLosingAccuracy) {
+  PluginHost with(configFor("icp_color_point_to_plane"));
+  PluginHost without(configFor("icp_color_point_to_plane", "update_sigma_tolerance: 0"));
+  const LoopErrors e = alignLoop(with.get<Registration>(), false);
+  const LoopErrors e0 = alignLoop(without.get<Registration>(), false);
+  printLoop("guess 5 deg from truth", e);
+  printLoop("guess 5 deg from truth, update_sigma_tolerance 0", e0);
+  std::cout << "[ registration ] iterations " << e.iterations << " against " << e0.iterations << "\n";
+  EXPECT_LT(e.iterations, e0.iterations);
+  EXPECT_LE(e.not_converged, e0.not_converged);
+  EXPECT_LE(median(e.rotation_deg), median(e0.rotation_deg) + 0.05);
+  EXPECT_LE(median(e.translation_m), median(e0.translation_m) + 0.0003);
 }
 
 TEST(IcpColorPointToPlane, LevelListsOfDifferentLengthsAreRefusedByName) {

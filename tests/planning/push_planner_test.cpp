@@ -102,6 +102,13 @@ const TruthFrame& milkBoxAt(double yaw_deg) {
   return it->second;
 }
 
+std::string readText(const fs::path& path) {
+  std::ifstream in(path);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+double cross2d(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
+
 double columnOf(const RgbdFrame& frame, const Eigen::Vector3d& p_W) {
   return frame.intrinsics.project(frame.T_W_C.inverse() * p_W).x();
 }
@@ -355,6 +362,38 @@ TEST(LeftmostEdge, TurnsTheMilkBoxAFullLoopInPlace) {
   EXPECT_LE(loop.max_drift, 0.05) << "m from where the box started";
 }
 
+// The generated soup can (radius 33 mm) stands upright: the planner finds its
+// footprint round, says so in derived.yaml, and pushes along a tangent inside
+// the rim (a push at the normal runs through the axis and hardly turns it).
+TEST(LeftmostEdge, PushesARoundBodyAlongATangentInsideItsRim) {
+  Host host("seed: 7\nworld: {plugin: mujoco_world, object: soup_can}\ncamera: {plugin: sim_kinect_v1}\n"
+            "segmenter: {plugin: table_cluster}\npush_planner: {plugin: leftmost_edge}\n");
+  const TruthFrame f = captureTruth(host);
+  const Segmentation seg = host.get<Segmenter>().segment(f.frame, {});
+  ASSERT_TRUE(seg.found) << seg.reason;
+  const PushPlan plan = planWith(host, f.frame, seg.object_W, PushHistory{});
+  SCOPED_TRACE(plan.reason);
+  const Eigen::Vector2d axis = f.T_W_O.translation().head<2>();
+  const Eigen::Vector2d contact = plan.action.contact_W.head<2>(), direction = plan.action.direction_W.head<2>();
+  // The line of the push passes inside the rim, edge_inset from it, not through the axis.
+  const double offset = std::abs(cross2d(contact - axis, direction));
+  EXPECT_GT(offset, 0.033 - 0.025) << "m from the axis";
+  EXPECT_LT(offset, 0.033 - 0.004) << "m from the axis";
+  EXPECT_NEAR((contact - axis).norm(), 0.033, 0.004) << "the push starts at the rim";
+  EXPECT_NE(plan.reason.find("round footprint"), std::string::npos);
+  const std::string derived = readText(fs::path(host.runDirectory()) / "derived.yaml");
+  EXPECT_NE(derived.find("push_planner.footprint:\n  value: round"), std::string::npos) << derived;
+}
+
+TEST(LeftmostEdge, FindsTheMilkBoxsFootprintNotRound) {
+  Host host("push_planner: {plugin: leftmost_edge}\n");
+  const TruthFrame& f = milkBoxAt(20.0);
+  const PushPlan plan = planWith(host, f.frame, f.object_W, PushHistory{});
+  EXPECT_EQ(plan.reason.find("round footprint"), std::string::npos) << plan.reason;
+  const std::string derived = readText(fs::path(host.runDirectory()) / "derived.yaml");
+  EXPECT_NE(derived.find("push_planner.footprint:\n  value: faces"), std::string::npos) << derived;
+}
+
 TEST(LeftmostEdge, LowersAPushHeightAboveTheObjectToHalfItsHeight) {
   Host host("push_planner: {plugin: leftmost_edge, push_height: 0.2}\n");
   const TruthFrame& f = milkBoxAt(0.0);
@@ -362,11 +401,6 @@ TEST(LeftmostEdge, LowersAPushHeightAboveTheObjectToHalfItsHeight) {
   EXPECT_NEAR(plan.action.contact_W.z(), kHalfZ, 0.003) << "half the 119 mm box";
   EXPECT_NE(plan.reason.find("push_height 0.200 m is above 80 % of the object's height"), std::string::npos)
       << plan.reason;
-}
-
-std::string readText(const fs::path& path) {
-  std::ifstream in(path);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 // The box stands on its 128 x 257 mm face, 119 mm tall: 0.8 x 64 mm / 0.7 is

@@ -16,7 +16,8 @@ add_library(aom_framework STATIC
   core/src/derived_settings.cpp
   core/src/run_log.cpp
   core/src/run_directory.cpp
-  core/src/pipeline_settings.cpp)
+  core/src/pipeline_settings.cpp
+  core/src/watchdog.cpp)
 add_library(aom::framework ALIAS aom_framework)
 target_include_directories(aom_framework PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core/include)
 # BOOST_DLL_USE_STD_FS: Boost.DLL header-only on std::filesystem.

@@ -14,6 +14,7 @@
 #include "aom/core/ground_truth_access.hpp"
 #include "aom/core/instances.hpp"
 #include "aom/core/run_log.hpp"
+#include "aom/core/watchdog.hpp"
 #include "aom/evaluation/metrics.hpp"
 #include "aom/pipeline/pipeline.hpp"
 #include "aom/recording/recording.hpp"
@@ -187,6 +188,44 @@ void writeModelObb(const std::string& path, const Obb& obb_M) {
   if (!out) throw Error("cannot write '" + path + "'; check that the run folder is writable");
 }
 
+/// What the watchdog's handler needs to write the run's end (core::Watchdog).
+struct OverrunStop {
+  const core::ResolvedConfig& config;
+  core::InstanceSet& instances;
+  core::RunLog& log;
+  const std::string& run_directory;
+  pipeline::Pipeline& modelling;
+  const HostCheckpoint& host;
+};
+
+/// On the watchdog's thread, the run's thread blocked for good in the call
+/// that overran: the stop reason, the partial model, metrics.json and the
+/// report; then the watchdog ends the process (Watchdog::kExitCode). No
+/// plugin is called (not even to evaluate against the truth): any call blocks now.
+void writeOverrunStop(const OverrunStop& stop, const core::CallOverrun& overrun) {
+  const std::string reason = overrun.describe() + "; resume with `aom run --resume " + stop.run_directory +
+                             "`, which repeats the step from the last checkpoint";
+  stop.log.error(reason);
+  if (!overrun.on_run_thread) {
+    stop.log.error("the call was not made by the run's thread, whose state is not written; the last checkpoint stays");
+    return;
+  }
+  const pipeline::Result result = stop.modelling.stopAfterOverrun(reason);
+  const double wall_s = stop.host.wallSeconds();
+  const double compute_s = wall_s - deviceSeconds(stop.instances.timings(), stop.config);
+  nlohmann::json metrics = runMetrics(result, stop.instances.timings(), wall_s, compute_s);
+  metrics["plugin_timeout"] = {{"instance", overrun.instance}, {"plugin", overrun.plugin}, {"kind", overrun.kind},
+                               {"call", overrun.operation},    {"limit_s", overrun.limit_s}};
+  const std::string metrics_path = (fs::path(stop.run_directory) / "metrics.json").string();
+  std::ofstream(metrics_path) << std::setw(2) << metrics << "\n";
+  try {
+    report::writeReportHtml(stop.run_directory);
+  } catch (const std::exception& error) {
+    stop.log.warn(std::string("no report: ") + error.what());
+  }
+  stop.log.error("stopped: " + result.stop_reason + "; exit status " + std::to_string(core::Watchdog::kExitCode));
+}
+
 }  // namespace
 
 int runModelling(const core::ResolvedConfig& config, core::InstanceSet& instances, core::RunLog& log,
@@ -228,6 +267,8 @@ int runModelling(const core::ResolvedConfig& config, core::InstanceSet& instance
   ObserverPair observers(recorder, first_frame);
   pipeline::Pipeline modelling(plugins, pipeline::settingsFrom(config.pipeline), log, run_directory, &observers,
                                checkpoints);
+  instances.watchdog().arm([stop = OverrunStop{config, instances, log, run_directory, modelling, host}](
+                               const core::CallOverrun& overrun) { writeOverrunStop(stop, overrun); });
   pipeline::Result result;
   try {
     result = modelling.run();

@@ -162,9 +162,32 @@ class Validator {
                         " (aom plugins pipeline lists the keys)");
       return;
     }
-    const ConfigNode empty = ConfigNode::map(Location{config_.source, 0});
-    readSchemaParams(pipelineSchema(), "pipeline", "the pipeline", Location{config_.source, 0}, node ? *node : empty,
+    const ConfigNode flat = node ? flattenGroups(*node, pipelineSchema())
+                                 : ConfigNode::map(Location{config_.source, 0});
+    readSchemaParams(pipelineSchema(), "pipeline", "the pipeline", Location{config_.source, 0}, flat,
                      config_.pipeline, nullptr);
+  }
+
+  /// A map under a key that groups settings (plugin_timeout_s: {arm: 120})
+  /// becomes their dotted keys (plugin_timeout_s.arm), which the schema declares.
+  static ConfigNode flattenGroups(const ConfigNode& node, const ParamSchema& schema) {
+    ConfigNode flat = ConfigNode::map(node.location());
+    for (std::size_t i = 0; i < node.entryCount(); ++i) {
+      const std::string& key = node.keyAt(i);
+      const ConfigNode& value = node.valueAt(i);
+      if (!value.isMap() || !isGroup(schema, key)) {
+        flat.set(key, value, node.keyLocationAt(i));
+        continue;
+      }
+      for (std::size_t j = 0; j < value.entryCount(); ++j)
+        flat.set(key + "." + value.keyAt(j), value.valueAt(j), value.keyLocationAt(j));
+    }
+    return flat;
+  }
+  static bool isGroup(const ParamSchema& schema, const std::string& key) {
+    for (const auto& spec : schema.specs())
+      if (spec.key.rfind(key + ".", 0) == 0) return true;
+    return false;
   }
 
   void scanPlugins() {
@@ -387,9 +410,17 @@ std::string ResolvedConfig::toYaml() const {
     if (fs::is_directory(path.folder)) out << path.folder.string();
   out << YAML::EndSeq;
   const auto emitParams = [&](const ParamSchema& schema, const Params& params) {
+    std::string group;  // dotted keys (plugin_timeout_s.arm) as a map under their group, declared together
     for (const auto& spec : schema.specs()) {
       if (!params.has(spec.key)) continue;
-      out << YAML::Key << spec.key << YAML::Value;
+      const std::size_t dot = spec.key.find('.');
+      const std::string spec_group = dot == std::string::npos ? "" : spec.key.substr(0, dot);
+      if (spec_group != group) {
+        if (!group.empty()) out << YAML::EndMap;
+        if (!spec_group.empty()) out << YAML::Key << spec_group << YAML::Value << YAML::Flow << YAML::BeginMap;
+        group = spec_group;
+      }
+      out << YAML::Key << (dot == std::string::npos ? spec.key : spec.key.substr(dot + 1)) << YAML::Value;
       std::visit(
           [&](const auto& v) {
             using T = std::decay_t<decltype(v)>;
@@ -400,6 +431,7 @@ std::string ResolvedConfig::toYaml() const {
           },
           params.values().at(spec.key));
     }
+    if (!group.empty()) out << YAML::EndMap;
   };
   out << YAML::Key << "pipeline" << YAML::Value << YAML::BeginMap;
   emitParams(pipelineSchema(), pipeline);

@@ -4,6 +4,8 @@
 
 #include <aom/world.hpp>
 
+#include "aom/core/pipeline_settings.hpp"
+
 namespace aom::core {
 
 bool mayReachWorld(const std::string& kind) { return kind == "world" || kind == "camera" || kind == "arm"; }
@@ -20,7 +22,8 @@ std::uint64_t instanceSeed(std::uint64_t run_seed, const std::string& id) {
 class InstanceSet::InstanceContext final : public Context {
  public:
   InstanceContext(const InstanceSet& owner, std::string id, std::string plugin, std::string kind, RunLog& log,
-                  std::string run_directory, std::uint64_t seed, TimingTotals& timings, DerivedSettings& derived)
+                  std::string run_directory, std::uint64_t seed, TimingTotals& timings, DerivedSettings& derived,
+                  Watchdog& watchdog)
       : owner_(owner),
         id_(std::move(id)),
         plugin_(std::move(plugin)),
@@ -29,7 +32,8 @@ class InstanceSet::InstanceContext final : public Context {
         run_directory_(std::move(run_directory)),
         seed_(seed),
         timings_(timings),
-        derived_(derived) {}
+        derived_(derived),
+        watchdog_(watchdog) {}
 
   const std::string& instanceId() const override { return id_; }
   const std::string& pluginName() const override { return plugin_; }
@@ -44,6 +48,8 @@ class InstanceSet::InstanceContext final : public Context {
   void reportDerived(std::string_view key, std::string_view value, std::string_view reason) override {
     derived_.report(id_, key, value, reason);
   }
+  void callStarted(const char* operation) override { watchdog_.started({&id_, &plugin_, &kind_}, operation); }
+  void callEnded() override { watchdog_.ended(); }
 
  protected:
   Plugin* findInstance(const std::string& id) override {
@@ -63,11 +69,13 @@ class InstanceSet::InstanceContext final : public Context {
   std::uint64_t seed_;
   TimingTotals& timings_;
   DerivedSettings& derived_;
+  Watchdog& watchdog_;
 };
 
 InstanceSet::InstanceSet(const ResolvedConfig& config, const PluginRegistry& registry, RunLog& log,
                          std::string run_directory)
     : derived_(log, run_directory.empty() ? std::string() : run_directory + "/derived.yaml") {
+  watchdog_.setLimits(pluginTimeouts(config.pipeline));
   // Instances arrive in dependency order: anything an instance refers to is
   // already configured when its own configure() runs.
   for (const auto& instance : config.instances) {
@@ -75,7 +83,7 @@ InstanceSet::InstanceSet(const ResolvedConfig& config, const PluginRegistry& reg
     Slot slot;
     slot.id = instance.id;
     slot.context = std::make_unique<InstanceContext>(*this, instance.id, entry.name, entry.kind, log, run_directory,
-                                                     instanceSeed(config.seed, instance.id), timings_, derived_);
+                                                     instanceSeed(config.seed, instance.id), timings_, derived_, watchdog_);
     const std::string what = "instance '" + instance.id + "' (plugin " + entry.name + " from " + entry.library.string() + ")";
     try {
       slot.plugin = registry.create(entry);

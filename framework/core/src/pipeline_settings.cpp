@@ -1,6 +1,50 @@
 #include "aom/core/pipeline_settings.hpp"
 
+
 namespace aom::core {
+namespace {
+
+/// The watchdog's default limit of each kind: far above what the call takes
+/// on this machine, so that only a call that will not return reaches it.
+struct KindTimeout {
+  const char* kind;
+  double seconds;
+  const char* why;
+};
+constexpr KindTimeout kDefaultTimeouts[] = {
+    {"world", 120, "a simulated world's step"},
+    {"camera", 60, "one capture (a simulated frame takes ~0.1 s)"},
+    {"arm", 600, "one push or support change (a real arm's, or a person's with the manual arm: set 0 to wait "
+                 "as long as it takes)"},
+    {"segmenter", 60, "one segmentation"},
+    {"features", 120, "one keypoint guess (ASIFT ~0.5 s a frame)"},
+    {"registration", 120, "one registration"},
+    {"loop_optimizer", 300, "one loop's optimisation"},
+    {"push_planner", 60, "one push plan"},
+    {"grasp_evaluator", 60, "one grasp check"},
+    {"stability_checker", 60, "one stability check"},
+    {"task_scorer", 60, "one task score"},
+    {"mesher", 900, "the final meshing (the meshers keep their own max_seconds budget, well below this)"},
+};
+
+void declareTimeouts(ParamSchema& s) {
+  for (const KindTimeout& t : kDefaultTimeouts)
+    s.real(std::string("plugin_timeout_s.") + t.kind, t.seconds, "s",
+           std::string("watchdog: a call of the ") + t.kind + " plugin longer than this stops the run with the "
+               "partial model and a checkpoint to resume (" + t.why + "; 0: not watched)")
+        .range(0.0, 86400.0);
+}
+
+}  // namespace
+
+std::map<std::string, double> pluginTimeouts(const Params& pipeline) {
+  std::map<std::string, double> limits;
+  for (const KindTimeout& t : kDefaultTimeouts) {
+    const std::string key = std::string("plugin_timeout_s.") + t.kind;
+    limits[t.kind] = pipeline.has(key) ? pipeline.real(key) : t.seconds;
+  }
+  return limits;
+}
 
 const ParamSchema& pipelineSchema() {
   static const ParamSchema schema = [] {
@@ -79,6 +123,7 @@ const ParamSchema& pipelineSchema() {
         .range(0.0, 1.0);
     s.integer("max_loops", 4, "", "rotation loops at most, the first included").range(1, 50);
     s.integer("max_support_change_attempts", 3, "", "next-best tasks tried when a support change fails").range(1, 21);
+    declareTimeouts(s);  // plugin_timeout_s.KIND: a map in the config, `pipeline: {plugin_timeout_s: {arm: 120}}`
     return s;
   }();
   return schema;

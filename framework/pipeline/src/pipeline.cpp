@@ -108,16 +108,34 @@ class Pipeline::Impl {
       resumeQuality();
     }
     if (!stopped_) runLoops();
-    Result result = result_;
-    result.loops = loops_;
-    {
-      const PhaseTimer timer(phases_, "smoothing");
-      result.model_M = perception::smoothSurface(model_M_, s_.model_smoothing_radius, 1, s_.model_smoothing_max_normal_deg);
-    }
+    Result result = resultSoFar();
     finishModel(result);
     finishQuality(true);  // the last loop's figures were computed while the model was meshed
     result.framework_seconds = phases_;
     log_.info("done in " + fixed(seconds(start_), 1) + " s: " + result.stop_reason);
+    return result;
+  }
+
+  // Nothing else runs on the pipeline's state now: its thread is blocked in
+  // a plugin call that the watchdog does not let return.
+  Result stopAfterOverrun(const std::string& reason) {
+    if (stopped_) {  // the mesher: the loops' own stop reason stands
+      result_.stop_reason += "; then " + reason;
+    } else {
+      result_.stop_reason = "stopped in loop " + std::to_string(loop_ + 1) + ": " + reason;
+      keepFramesOfFirstLoop();
+    }
+    Result result = resultSoFar();
+    outputs_.writeModel(result.model_M);
+    outputs_.writeObb(loops_.empty() ? Obb{} : loops_.back().obb);
+    if (checkpoints_.enabled) {
+      try {
+        store_.waitForWrites();
+      } catch (const Error& error) {
+        log_.warn(std::string("the last checkpoint was not written: ") + error.what());
+      }
+    }
+    result.framework_seconds = phases_;
     return result;
   }
 
@@ -173,6 +191,15 @@ class Pipeline::Impl {
     }
     stopped_ = true;
     checkpoint();
+  }
+
+  /// The loops' result and the smoothed model, before meshing.
+  Result resultSoFar() {
+    Result result = result_;
+    result.loops = loops_;
+    const PhaseTimer timer(phases_, "smoothing");
+    result.model_M = perception::smoothSurface(model_M_, s_.model_smoothing_radius, 1, s_.model_smoothing_max_normal_deg);
+    return result;
   }
 
   /// A run that stops before its first loop is merged still has the frames
@@ -837,5 +864,6 @@ Pipeline::Pipeline(const Plugins& plugins, const Settings& settings, core::RunLo
 Pipeline::~Pipeline() = default;
 Result Pipeline::run() { return impl_->run(); }
 void Pipeline::discardCheckpoint() { impl_->discardCheckpoint(); }
+Result Pipeline::stopAfterOverrun(const std::string& reason) { return impl_->stopAfterOverrun(reason); }
 
 }  // namespace aom::pipeline

@@ -49,6 +49,13 @@ class Context {
   /// reason in the run folder's derived.yaml. Round the value to what matters,
   /// so that noise does not log a change at every call.
   virtual void reportDerived(std::string_view key, std::string_view value, std::string_view reason) = 0;
+  /// The host's watchdog (pipeline.plugin_timeout_s): the kinds' public
+  /// methods announce every call before the plugin's hook runs and again when
+  /// it has returned or thrown. A call that overruns its kind's limit is never
+  /// interrupted (a thread cannot be killed safely): the host writes what the
+  /// run has and ends the process, and callEnded does not return then.
+  virtual void callStarted(const char* operation) { (void)operation; }
+  virtual void callEnded() {}
 
   /// Another instance of the config, which must be of kind `Kind`.
   template <class Kind>

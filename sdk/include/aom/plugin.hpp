@@ -118,18 +118,24 @@ class Plugin {
   const std::string& id() const { return context().instanceId(); }
 
   /// Runs `body`, records its duration under `operation` and returns its result.
-  /// The kinds' public methods use it so that every plugin is timed alike.
+  /// The kinds' public methods use it so that every plugin is timed alike,
+  /// and watched alike (Context::callStarted).
   template <class Body>
   decltype(auto) timed(const char* operation, Body&& body) const {
     struct Stopwatch {
-      const Plugin* self;
+      Context& context;
       const char* operation;
-      std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+      std::chrono::steady_clock::time_point start;
+      Stopwatch(Context& c, const char* op) : context(c), operation(op) {
+        context.callStarted(operation);
+        start = std::chrono::steady_clock::now();
+      }
       ~Stopwatch() {
         const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
-        self->context().recordTiming(operation, elapsed.count());
+        context.callEnded();  // first: after a watchdog stop it never returns, and the timings are being written
+        context.recordTiming(operation, elapsed.count());
       }
-    } stopwatch{this, operation};
+    } stopwatch{context(), operation};
     try {
       return body();
     } catch (...) {

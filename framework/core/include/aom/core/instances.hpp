@@ -12,6 +12,7 @@
 #include "aom/core/config.hpp"
 #include "aom/core/derived_settings.hpp"
 #include "aom/core/run_log.hpp"
+#include "aom/core/watchdog.hpp"
 
 namespace aom::core {
 
@@ -63,6 +64,8 @@ class InstanceSet {
   /// What the instances derived at run time (Context::reportDerived); the
   /// pipeline reports its own derived settings here too.
   DerivedSettings& derived() { return derived_; }
+  /// Watches every plugin call against pipeline.plugin_timeout_s once armed.
+  Watchdog& watchdog() { return watchdog_; }
 
   /// Every instance's Plugin::saveState, with its id, and the timings so far:
   /// what a checkpoint needs from the instances (`aom run --resume`).
@@ -79,6 +82,7 @@ class InstanceSet {
     std::shared_ptr<Plugin> plugin;  // declared after the context: destroyed before it
   };
   TimingTotals timings_;
+  Watchdog watchdog_;           // before the slots: their contexts report every call to it
   DerivedSettings derived_;     // before the slots: instances report into it until destroyed
   std::vector<Slot> slots_;
 };

@@ -195,6 +195,12 @@ class Pipeline {
   Result run();
   /// Deletes the checkpoint once the host has written everything else.
   void discardCheckpoint();
+  /// The watchdog's stop (core::Watchdog), on its own thread while the run's
+  /// thread is blocked for good inside the plugin call that overran: the
+  /// result so far with `reason` as stop reason, model.ply and obb.json
+  /// written, no mesh (the mesher is a plugin call) and no new checkpoint (the
+  /// last one, waited for, stays, so --resume repeats the step that overran).
+  Result stopAfterOverrun(const std::string& reason);
 
  private:
   class Impl;

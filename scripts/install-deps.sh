@@ -11,7 +11,7 @@ PACKAGES=(
   libeigen3-dev libyaml-cpp-dev
   libboost-filesystem-dev libboost-program-options-dev libboost-system-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libcli11-dev libspdlog-dev nlohmann-json3-dev
+  libcli11-dev libspdlog-dev nlohmann-json3-dev zlib1g-dev
   libopencv-dev libpcl-dev libcgal-dev
   libmujoco-dev libosmesa6-dev libegl-dev libgl-dev
   libceres-dev libembree-dev libopen3d-dev liboctomap-dev liborocos-kdl-dev libtbb-dev

@@ -44,7 +44,8 @@ aom_test(aom_unit_tests SOURCES
   unit/config_record_test.cpp
   unit/param_check_test.cpp
   unit/sdk_types_test.cpp
-  unit/parallel_test.cpp)
+  unit/parallel_test.cpp
+  unit/watchdog_test.cpp)
 target_link_libraries(aom_unit_tests PRIVATE aom_parallel)
 
 aom_test(aom_integration_tests DEPENDS aom aom_fixtures ${broken_targets} SOURCES
@@ -53,7 +54,7 @@ aom_test(aom_integration_tests DEPENDS aom aom_fixtures ${broken_targets} SOURCE
   integration/registry_test.cpp
   integration/cli_test.cpp)
 
-aom_test(aom_conformance_tests DEPENDS aom_fixtures SOURCES
+aom_test(aom_conformance_tests DEPENDS aom_fixtures aom_stalling_arm SOURCES
   conformance/conformance_support.cpp
   conformance/any_plugin_test.cpp
   conformance/sensing_kinds_test.cpp
@@ -156,11 +157,13 @@ if(TARGET aom_pipeline AND TARGET aom_sim)
   aom_test(aom_end_to_end_tests DEPENDS aom SOURCES integration/test_support.cpp end_to_end/end_to_end_test.cpp
     end_to_end/action_checks_test.cpp
     end_to_end/unseen_objects_test.cpp
-    end_to_end/checkpoint_store_test.cpp)
+    end_to_end/checkpoint_store_test.cpp
+    end_to_end/watchdog_test.cpp
+    end_to_end/file_faults_test.cpp)
   target_include_directories(aom_end_to_end_tests PRIVATE integration)
-  target_link_libraries(aom_end_to_end_tests PRIVATE nlohmann_json::nlohmann_json aom_pipeline)
+  target_link_libraries(aom_end_to_end_tests PRIVATE nlohmann_json::nlohmann_json aom_pipeline aom_perception)
   foreach(plugin_target aom_sim aom_table_cluster aom_opencv_features aom_registration aom_loop_optimizers
-                        aom_push_planners aom_feasibility aom_task_scorers aom_meshers)
+                        aom_push_planners aom_feasibility aom_task_scorers aom_meshers aom_stalling_arm)
     if(TARGET ${plugin_target})
       add_dependencies(aom_end_to_end_tests ${plugin_target})
     endif()

@@ -123,13 +123,24 @@ int runCommand(const RunRequest& original) {
   core::ResolvedConfig config;
   if (!resolveOrReport(request.options, registry, config)) return kExitInvalid;
   core::RunLog log;
-  const std::filesystem::path directory =
-      request.resume ? std::filesystem::path(*request.resume) : core::createRunDirectory(config, request.out);
-  log.attachFile((directory / "aom.log").string());
-  if (request.resume)
+  std::filesystem::path directory;
+  try {  // a folder that cannot be made or written: the command line's problem
+    directory = request.resume ? std::filesystem::path(*request.resume) : core::createRunDirectory(config, request.out);
+    log.attachFile((directory / "aom.log").string());
+  } catch (const std::exception& e) {
+    std::cerr << "aom run: " << e.what() << "\n";
+    return kExitInvalid;
+  }
+  if (request.resume) {
     log.info("resuming run folder " + directory.string() + " (" + request.command_line + ")");
-  else
-    core::writeRunRecord(directory, config, request.command_line);
+  } else {
+    try {
+      core::writeRunRecord(directory, config, request.command_line);
+    } catch (const Error& e) {  // a full disk
+      log.error(e.what());
+      return kExitFailure;
+    }
+  }
   log.info("run folder " + directory.string() + " (config " + config.source + ", seed " + std::to_string(config.seed) + ")");
 
   try {

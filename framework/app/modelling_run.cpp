@@ -1,6 +1,8 @@
 #include "modelling_run.hpp"
 
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -175,6 +177,14 @@ nlohmann::json runMetrics(const pipeline::Result& result, const core::TimingTota
   return m;
 }
 
+/// metrics.json; throws Error naming the file when it cannot be written whole (a full disk).
+void writeMetrics(const std::string& path, const nlohmann::json& metrics) {
+  std::ofstream out(path);
+  out << std::setw(2) << metrics << "\n";
+  out.flush();
+  if (!out) throw Error("cannot write '" + path + "': " + std::strerror(errno) + "; free space on the run folder's disk");
+}
+
 /// obb_model.json: the last loop's OBB in the model frame (model.ply's), which
 /// the report's viewer draws; obb.json keeps it in the table frame.
 void writeModelObb(const std::string& path, const Obb& obb_M) {
@@ -216,12 +226,11 @@ void writeOverrunStop(const OverrunStop& stop, const core::CallOverrun& overrun)
   nlohmann::json metrics = runMetrics(result, stop.instances.timings(), wall_s, compute_s);
   metrics["plugin_timeout"] = {{"instance", overrun.instance}, {"plugin", overrun.plugin}, {"kind", overrun.kind},
                                {"call", overrun.operation},    {"limit_s", overrun.limit_s}};
-  const std::string metrics_path = (fs::path(stop.run_directory) / "metrics.json").string();
-  std::ofstream(metrics_path) << std::setw(2) << metrics << "\n";
   try {
+    writeMetrics((fs::path(stop.run_directory) / "metrics.json").string(), metrics);
     report::writeReportHtml(stop.run_directory);
   } catch (const std::exception& error) {
-    stop.log.warn(std::string("no report: ") + error.what());
+    stop.log.error(error.what());
   }
   stop.log.error("stopped: " + result.stop_reason + "; exit status " + std::to_string(core::Watchdog::kExitCode));
 }
@@ -293,8 +302,12 @@ int runModelling(const core::ResolvedConfig& config, core::InstanceSet& instance
       log.warn(std::string("no evaluation against the truth: ") + error.what());
     }
   }
-  const std::string metrics_path = (fs::path(run_directory) / "metrics.json").string();
-  std::ofstream(metrics_path) << std::setw(2) << metrics << "\n";
+  try {
+    writeMetrics((fs::path(run_directory) / "metrics.json").string(), metrics);
+  } catch (const Error& error) {
+    log.error(error.what());
+    return 1;
+  }
   if (!result.loops.empty() && !result.model_M.empty()) {
     // The last loop's OBB is in the table frame at the end; the model in M.
     Obb obb_M = result.loops.back().obb;

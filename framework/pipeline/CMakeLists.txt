@@ -2,5 +2,6 @@
 # and the run folder's outputs that come from the pipeline alone.
 add_library(aom_pipeline STATIC src/settings.cpp src/pipeline.cpp src/action_checks.cpp src/outputs.cpp src/checkpoint.cpp)
 target_include_directories(aom_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(aom_pipeline PUBLIC aom::framework aom_planning PRIVATE aom_perception aom_evaluation)
+find_package(ZLIB REQUIRED)  # crc32_z: the checksum of every checkpoint file
+target_link_libraries(aom_pipeline PUBLIC aom::framework aom_planning PRIVATE aom_perception aom_evaluation ZLIB::ZLIB)
 set_target_properties(aom_pipeline PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -5,7 +5,7 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
-add_library(aom_recording STATIC src/recording.cpp)
+add_library(aom_recording STATIC src/recording.cpp src/image_check.cpp)
 target_include_directories(aom_recording PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(aom_recording
   PUBLIC aom::sdk

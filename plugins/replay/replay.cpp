@@ -169,6 +169,7 @@ class ReplayCamera final : public Camera, public ReplaySession {
     }
     try {
       reader_ = std::make_unique<recording::Reader>(params.text("recording"), pose_file);
+      reader_->checkImages();  // a damaged recording is refused now, not half way through the run
     } catch (const Error& error) {
       throw ConfigError("recording", error.what());
     }

@@ -77,7 +77,7 @@ TEST(Cli, RunRefusesANonEmptyOutputFolder) {
   aom::test::TempFolder folder("run_exists");
   std::ofstream(folder.path() / "keep.txt") << "data";
   const auto result = runAom("run --dry-run --out " + folder.path().string());
-  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_EQ(result.exit_code, 2);  // the command line's problem, as an unwritable --out is
   EXPECT_NE(result.err.find("exists and is not empty; choose another --out or remove it"), std::string::npos);
 }
 

@@ -249,6 +249,35 @@ TEST(Recording, ReaderNamesWhatIsMissingOrInconsistent) {
             std::string::npos);
 }
 
+// A damaged recording is refused before a replay starts (issue 20, item 7).
+TEST(Recording, CheckImagesNamesAMissingForeignOrCutShortImage) {
+  TempFolder folder("damaged_images");
+  writeSyntheticRecording(folder.path());
+  const Reader reader(folder.path().string());
+  EXPECT_NO_THROW(reader.checkImages());
+  const fs::path rgb = folder.path() / "rgb/000002.png";
+  const std::string png = readFile(rgb);
+  write(rgb, png.substr(0, png.size() / 2));
+  EXPECT_NE(errorOf([&] { reader.checkImages(); }).find("rgb/000002.png' is cut short"), std::string::npos);
+  write(rgb, std::string(100, 'x'));
+  EXPECT_NE(errorOf([&] { reader.checkImages(); }).find("rgb/000002.png' is not a PNG image"), std::string::npos);
+  fs::remove(rgb);
+  EXPECT_NE(errorOf([&] { reader.checkImages(); }).find("rgb/000002.png' (missing)"), std::string::npos);
+}
+
+TEST(Recording, ReplayingADamagedRecordingFailsAtConfigureWithStatus1) {
+  TempFolder folder("damaged_replay");
+  const fs::path recording = folder.path() / "recording";
+  fs::copy("tests/replay/data/conformance_recording", recording, fs::copy_options::recursive);
+  const fs::path depth = recording / "depth" / fs::directory_iterator(recording / "depth")->path().filename();
+  fs::resize_file(depth, fs::file_size(depth) - 5);
+  const CommandResult result = runAom("run tests/replay/configs/short_replay.yaml --set camera.recording=" +
+                                      recording.string() + " --out " + (folder.path() / "run").string());
+  EXPECT_EQ(result.exit_code, 1) << result.err;
+  EXPECT_NE(result.err.find("is cut short (no IEND chunk at its end); the recording is damaged"), std::string::npos)
+      << result.err;
+}
+
 }  // namespace
 }  // namespace aom::test
 

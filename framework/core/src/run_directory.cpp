@@ -1,5 +1,10 @@
 #include "aom/core/run_directory.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <ctime>
 #include <fstream>
 
@@ -24,7 +29,22 @@ std::string timestamp() {
 void writeFile(const fs::path& path, const std::string& content) {
   std::ofstream out(path);
   out << content;
-  if (!out) throw Error("cannot write " + path.string() + ": check the free space and permissions of the run folder");
+  out.flush();  // a full disk shows only when the bytes leave the buffer
+  if (!out)
+    throw Error("cannot write " + path.string() + ": " + std::strerror(errno) +
+                "; check the free space and permissions of the run folder");
+}
+
+/// Creating and removing a file is the only sure test: access(W_OK) says yes
+/// to root on a folder it still cannot write into (/sys, a read-only mount).
+void requireWritable(const fs::path& folder) {
+  const fs::path probe = folder / ".aom-write-test";
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd < 0)
+    throw Error("run folder '" + folder.string() + "' is not writable (" + std::strerror(errno) +
+                "); choose another --out or run.root");
+  ::close(fd);
+  ::unlink(probe.c_str());
 }
 
 }  // namespace
@@ -42,7 +62,10 @@ fs::path createRunDirectory(const ResolvedConfig& config, const std::optional<st
     for (int n = 2; fs::exists(path); ++n) path = base.string() + "-" + std::to_string(n);
   }
   fs::create_directories(path, error);
-  if (error) throw Error("cannot create run folder '" + path.string() + "': " + error.message());
+  if (error)
+    throw Error("cannot create run folder '" + path.string() + "': " + error.message() +
+                "; choose another --out or run.root");
+  requireWritable(path);
   return path;
 }
 

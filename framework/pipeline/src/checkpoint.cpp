@@ -1,6 +1,12 @@
 // Checkpoint files and the encoding of the pipeline's records. See checkpoint.hpp.
 #include "aom/pipeline/checkpoint.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+#include <zlib.h>
+
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <initializer_list>
 #include <fstream>
@@ -164,26 +170,111 @@ void get(StateReader& in, LoopRecord& r) {
 namespace {
 namespace fs = std::filesystem;
 
-/// Writes `pieces` one after the other into `path`.
-void writeFile(const std::string& path, std::initializer_list<const std::string*> pieces) {
-  const std::string temporary = path + ".partial";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    for (const std::string* bytes : pieces) out.write(bytes->data(), std::streamsize(bytes->size()));
-    if (!out.flush()) throw Error("cannot write the checkpoint file '" + temporary + "'; is the disk full?");
-  }
-  fs::rename(temporary, path);  // atomic: a kill leaves the old checkpoint or the new one
+Error writeError(const std::string& path, int error) {
+  return Error("cannot write the checkpoint file '" + path + "': " + std::strerror(error) +
+               (error == ENOSPC ? "; free space on the run folder's disk, then resume the run" : ""));
 }
 
+/// Writes `pieces` one after the other into `path`, then the CRC-32 of all of
+/// them, so that a file cut short or overwritten is refused, never resumed from.
+/// Atomic: written to PATH.partial and renamed, so a kill leaves the old file or the new one.
+void writeFile(const std::string& path, std::initializer_list<const std::string*> pieces) {
+  const std::string temporary = path + ".partial";
+  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw writeError(temporary, errno);
+  const auto put = [&](const char* data, std::size_t size) {
+    while (size > 0) {
+      const ssize_t written = ::write(fd, data, size);
+      if (written < 0 && errno == EINTR) continue;
+      if (written <= 0) {
+        const int error = written < 0 ? errno : EIO;
+        ::close(fd);
+        ::unlink(temporary.c_str());  // no half file left behind on a full disk
+        throw writeError(temporary, error);
+      }
+      data += written, size -= std::size_t(written);
+    }
+  };
+  uLong crc = crc32_z(0L, Z_NULL, 0);
+  for (const std::string* bytes : pieces) {
+    crc = crc32_z(crc, reinterpret_cast<const Bytef*>(bytes->data()), bytes->size());
+    put(bytes->data(), bytes->size());
+  }
+  const char trailer[4] = {char(crc & 0xff), char((crc >> 8) & 0xff), char((crc >> 16) & 0xff), char((crc >> 24) & 0xff)};
+  put(trailer, sizeof trailer);
+  if (::close(fd) != 0) {
+    const int error = errno;
+    ::unlink(temporary.c_str());
+    throw writeError(temporary, error);
+  }
+  std::error_code error;
+  fs::rename(temporary, path, error);
+  if (error) throw Error("cannot rename the checkpoint file '" + temporary + "' to '" + path + "': " + error.message());
+}
+
+/// The file's bytes without its checksum; throws Error naming the file when
+/// it is missing, cut short or damaged.
 std::string readFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error("cannot read the checkpoint file '" + path + "'");
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  std::uint32_t stored = 0;
+  if (bytes.size() >= 4)
+    for (int i = 0; i < 4; ++i) stored |= std::uint32_t(static_cast<unsigned char>(bytes[bytes.size() - 4 + i])) << (8 * i);
+  const bool intact = bytes.size() >= 4 &&
+                      crc32_z(crc32_z(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(bytes.data()), bytes.size() - 4) == stored;
+  if (!intact)
+    throw Error("the checkpoint file '" + path + "' does not end in the checksum of its contents: it was cut short, " +
+                "damaged or written by an older aom; the run cannot resume from it (start it again)");
+  bytes.resize(bytes.size() - 4);
+  return bytes;
 }
 
 constexpr char kMagic[] = "AOM_CHECKPOINT";
 
+/// FNV-1a of the run folder's config.yaml: which run a checkpoint file belongs to.
+std::uint64_t configHash(const std::string& run_directory) {
+  std::ifstream in(fs::path(run_directory) / "config.yaml", std::ios::binary);
+  std::uint64_t hash = 1469598103934665603ull;
+  for (std::istreambuf_iterator<char> c(in), end; c != end; ++c) hash = (hash ^ static_cast<unsigned char>(*c)) * 1099511628211ull;
+  return hash;
+}
+
+/// Starts a reader past the file's header, checked: magic, format, run.
+void checkHeader(StateReader& in, const std::string& path, std::uint64_t run) {
+  if (in.read<std::string>() != kMagic) throw Error("'" + path + "' is not an aom checkpoint file; start the run again");
+  const auto format = in.read<std::uint32_t>();
+  if (format != codec::kCheckpointFormat)
+    throw Error("'" + path + "' is a checkpoint of format " + std::to_string(format) + ", this aom reads format " +
+                std::to_string(codec::kCheckpointFormat) + "; start the run again");
+  if (in.read<std::uint64_t>() != run)
+    throw Error("'" + path + "' belongs to another run: it was written with a config.yaml other than this folder's "
+                "(copied from another folder, or the config edited since); resuming would give a wrong state");
+}
+
+/// An appended file named by a checkpoint: a plain name inside the run folder.
+bool insideRunFolder(const std::string& name) {
+  const fs::path path(name);
+  if (name.empty() || path.is_absolute()) return false;
+  for (const auto& part : path)
+    if (part == "..") return false;
+  return true;
+}
+
 }  // namespace
+
+std::uint64_t CheckpointStore::run() const {
+  if (!run_) run_ = configHash(run_directory_);
+  return *run_;
+}
+
+std::string CheckpointStore::header() const {
+  StateWriter out;
+  out.put(std::string(kMagic));
+  out.put(codec::kCheckpointFormat);
+  out.put(run());
+  return out.take();
+}
 
 CheckpointStore::CheckpointStore(std::string run_directory) : run_directory_(std::move(run_directory)) {}
 
@@ -195,13 +286,16 @@ void CheckpointStore::writeFramePoints(const FrameRecord& frame) const {
   fs::create_directories(folder());
   StateWriter out;
   codec::putPoints(out, frame);
-  writeFile(path("frame_" + std::to_string(frame.loop + 1) + "_" + std::to_string(frame.index) + ".bin"), {&out.bytes()});
+  const std::string head = header();
+  writeFile(path("frame_" + std::to_string(frame.loop + 1) + "_" + std::to_string(frame.index) + ".bin"),
+            {&head, &out.bytes()});
 }
 
 void CheckpointStore::readFramePoints(FrameRecord& frame) const {
   const std::string file = path("frame_" + std::to_string(frame.loop + 1) + "_" + std::to_string(frame.index) + ".bin");
   const std::string bytes = readFile(file);
   StateReader in(bytes, "'" + file + "'");
+  checkHeader(in, file, run());
   codec::getPoints(in, frame);
   in.expectEnd();
 }
@@ -210,7 +304,8 @@ void CheckpointStore::writeModel(int merges, const PointCloud& model_M) const {
   fs::create_directories(folder());
   StateWriter out;
   codec::put(out, model_M);
-  writeFile(path("model_" + std::to_string(merges) + ".bin"), {&out.bytes()});
+  const std::string head = header();
+  writeFile(path("model_" + std::to_string(merges) + ".bin"), {&head, &out.bytes()});
 }
 
 void CheckpointStore::removeModelsBefore(int merges) const {
@@ -221,6 +316,7 @@ void CheckpointStore::readModel(int merges, PointCloud& model_M) const {
   const std::string file = path("model_" + std::to_string(merges) + ".bin");
   const std::string bytes = readFile(file);
   StateReader in(bytes, "'" + file + "'");
+  checkHeader(in, file, run());
   codec::get(in, model_M);
   in.expectEnd();
 }
@@ -232,6 +328,7 @@ void CheckpointStore::writeState(std::string pipeline_state, std::string host_st
   StateWriter out;
   out.put(std::string(kMagic));
   out.put(codec::kCheckpointFormat);
+  out.put(run());
   out.put(std::uint64_t(appended_files.size()));
   for (const std::string& name : appended_files) {
     const fs::path file = fs::path(run_directory_) / name;
@@ -274,21 +371,26 @@ CheckpointStore::Saved CheckpointStore::readState() {
                 "): it finished, or was started before checkpoints existed, or is not a run folder");
   const std::string bytes = readFile(path("state.bin"));
   StateReader in(bytes, "'" + path("state.bin") + "'");
-  if (in.read<std::string>() != kMagic || in.read<std::uint32_t>() != codec::kCheckpointFormat)
-    throw Error("'" + path("state.bin") + "' is not a checkpoint of this version of aom; start the run again");
+  checkHeader(in, path("state.bin"), run());
+  // Every file is checked before any is cut: a state that does not fit cuts nothing.
+  std::vector<std::pair<fs::path, std::int64_t>> lengths;
   const auto files = in.read<std::uint64_t>();
   for (std::uint64_t i = 0; i < files; ++i) {
-    const fs::path file = fs::path(run_directory_) / in.read<std::string>();
-    const auto length = in.read<std::int64_t>();
-    if (length < 0)
-      fs::remove(file);
-    else if (fs::exists(file) && std::int64_t(fs::file_size(file)) > length)
-      fs::resize_file(file, std::uintmax_t(length));
+    const std::string name = in.read<std::string>();
+    if (!insideRunFolder(name))
+      throw Error("'" + path("state.bin") + "' names the file '" + name + "' outside the run folder; start the run again");
+    lengths.emplace_back(fs::path(run_directory_) / name, in.read<std::int64_t>());
   }
   Saved saved;
   in.get(saved.pipeline_state);
   in.get(saved.host_state);
   in.expectEnd();
+  for (const auto& [file, length] : lengths) {
+    if (length < 0)
+      fs::remove(file);
+    else if (fs::exists(file) && std::int64_t(fs::file_size(file)) > length)
+      fs::resize_file(file, std::uintmax_t(length));
+  }
   return saved;
 }
 

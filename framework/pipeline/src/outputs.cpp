@@ -1,5 +1,7 @@
 #include "aom/pipeline/outputs.hpp"
 
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -21,6 +23,12 @@ std::ofstream openFor(const std::string& path, bool append) {
   std::ofstream out(path, append ? std::ios::app : std::ios::trunc);
   if (!out) throw Error("cannot write '" + path + "'; check that the run folder exists and is writable");
   return out;
+}
+
+/// A full disk shows only when the bytes leave the stream's buffer: flush and say so by name.
+void finish(std::ofstream& out, const std::string& path) {
+  out.flush();
+  if (!out) throw Error("writing '" + path + "' failed: " + std::strerror(errno) + "; free space on the run folder's disk");
 }
 
 /// Every `stride`-th point of every cloud: the quality figures cost K = 100
@@ -64,6 +72,7 @@ void Outputs::writeObb(const Obb& obb) const {
   for (int r = 0; r < 4; ++r)
     out << (r ? ", " : "") << "[" << T(r, 0) << ", " << T(r, 1) << ", " << T(r, 2) << ", " << T(r, 3) << "]";
   out << "]\n}\n";
+  finish(out, path("obb.json"));
 }
 
 void Outputs::writeLoopRow(const LoopRecord& r) const {
@@ -79,6 +88,7 @@ void Outputs::writeLoopRow(const LoopRecord& r) const {
       << r.closure_before_deg << ',' << r.closure_after_deg << ',' << r.inter_loop_fitness << ','
       << (r.chosen_task.empty() ? "-" : r.chosen_task) << ',' << r.chosen_theta << ','
       << csvField(r.support_change.empty() ? "-" : r.support_change) << '\n';
+  finish(out, path("loops.csv"));
 }
 
 void Outputs::writeTasks(int loop, const std::vector<planning::CandidateEvaluation>& candidates) const {
@@ -86,6 +96,7 @@ void Outputs::writeTasks(int loop, const std::vector<planning::CandidateEvaluati
   std::ofstream out = openFor(path("tasks.csv"), true);
   if (header) planning::writeTasksCsvHeader(out);
   planning::writeTasksCsvRows(out, loop + 1, candidates);
+  finish(out, path("tasks.csv"));
 }
 
 void Outputs::writeVerdict(const ActionVerdict& v) const {
@@ -94,6 +105,7 @@ void Outputs::writeVerdict(const ActionVerdict& v) const {
   if (header) out << "loop,action,verdict,fitness,tilt_deg,height_change_mm,yaw_deg,arm,note\n";
   out << v.loop + 1 << ',' << csvField(v.action) << ',' << csvField(v.verdict) << ',' << v.fitness << ',' << v.tilt_deg
       << ',' << v.height_change_mm << ',' << v.yaw_deg << ',' << csvField(v.arm) << ',' << csvField(v.note) << '\n';
+  finish(out, path("verdicts.csv"));
 }
 
 void Outputs::writeStep(const StepRecord& s) const {
@@ -102,6 +114,7 @@ void Outputs::writeStep(const StepRecord& s) const {
   if (header) out << "loop,push,verdict,kept,fitness,rmse_mm,keypoint_inliers,identity_guess\n";
   out << s.loop + 1 << ',' << s.push << ',' << csvField(s.verdict) << ',' << s.kept << ',' << s.fitness << ','
       << s.rmse_m * 1e3 << ',' << s.keypoint_inliers << ',' << s.identity_guess << '\n';
+  finish(out, path("steps.csv"));
 }
 
 Outputs::RegistrationQuality Outputs::registrationQuality(const std::vector<PointCloud>& before,
@@ -138,6 +151,7 @@ void Outputs::writeRegistrationQuality(int loop, const RegistrationQuality& qual
                                 "mean distance (m)");
   perception::writeHistogramSvg(path("quality_neighbours_" + tag + ".svg"), neighbours(before_q), neighbours(after_q),
                                 "Loop " + std::to_string(loop + 1) + ": neighbours within 3 mm", "neighbours");
+  finish(out, path("registration_quality.csv"));
 }
 
 void Outputs::writeMap(int loop, const planning::VoxelMap& map) const {

@@ -9,7 +9,7 @@
 
 namespace aom::pipeline::codec {
 
-constexpr std::uint32_t kCheckpointFormat = 4;  // 2: LoopRecord::inter_loop_levelled_mm; 3: quality loops written; 4: the stance start of the loop in progress
+constexpr std::uint32_t kCheckpointFormat = 5;  // 2: LoopRecord::inter_loop_levelled_mm; 3: quality loops written; 4: the stance start of the loop in progress; 5: run hash and CRC-32 in every file
 
 void put(StateWriter& out, const Pose3& pose);
 void get(StateReader& in, Pose3& pose);

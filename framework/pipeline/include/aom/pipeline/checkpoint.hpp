@@ -5,9 +5,13 @@
 // file beside it, so a step costs one small write, not the whole run again.
 // Files the run appends to are cut back to their length at the checkpoint, so
 // a run killed between an append and the next checkpoint does not repeat rows.
+// Every file starts with a header (magic, format, a hash of the folder's
+// config.yaml) and ends in the CRC-32 of its bytes: a file cut short, damaged,
+// of another version or from another run is refused by name, never resumed from.
 #include <cstdint>
 #include <array>
 #include <future>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -78,7 +82,12 @@ class CheckpointStore {
 
  private:
   std::string path(const std::string& name) const;
+  /// Which run the files belong to (a hash of the folder's config.yaml), and
+  /// the header every file starts with: magic, format, run.
+  std::uint64_t run() const;
+  std::string header() const;
   std::string run_directory_;
+  mutable std::optional<std::uint64_t> run_;
   /// The pieces of the state being written, in file order (read by the writer only).
   std::array<std::string, 4> writing_;
   std::future<void> pending_;  ///< the state being written in the background

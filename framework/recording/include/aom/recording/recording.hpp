@@ -187,6 +187,9 @@ class Reader {
   std::size_t frameCount() const { return pairs_.size(); }
   /// Frame i (0-based) with the recording's intrinsics, pose and stamp.
   RgbdFrame frame(std::size_t i) const;
+  /// Throws Error naming the first image that is missing, not a PNG, cut
+  /// short or of another size than camera.yaml's (reads a few bytes of each).
+  void checkImages() const;
   const std::vector<RecordedAction>& actions() const { return actions_; }
   /// The recorded estimate of `task` after loop `loop`; nullptr when not recorded.
   const MotionEstimate* estimate(int loop, const SupportTask& task) const;

@@ -1,6 +1,8 @@
 #include "modelling_run.hpp"
 
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -14,6 +16,7 @@
 #include "aom/core/ground_truth_access.hpp"
 #include "aom/core/instances.hpp"
 #include "aom/core/run_log.hpp"
+#include "aom/core/watchdog.hpp"
 #include "aom/evaluation/metrics.hpp"
 #include "aom/pipeline/pipeline.hpp"
 #include "aom/recording/recording.hpp"
@@ -174,6 +177,14 @@ nlohmann::json runMetrics(const pipeline::Result& result, const core::TimingTota
   return m;
 }
 
+/// metrics.json; throws Error naming the file when it cannot be written whole (a full disk).
+void writeMetrics(const std::string& path, const nlohmann::json& metrics) {
+  std::ofstream out(path);
+  out << std::setw(2) << metrics << "\n";
+  out.flush();
+  if (!out) throw Error("cannot write '" + path + "': " + std::strerror(errno) + "; free space on the run folder's disk");
+}
+
 /// obb_model.json: the last loop's OBB in the model frame (model.ply's), which
 /// the report's viewer draws; obb.json keeps it in the table frame.
 void writeModelObb(const std::string& path, const Obb& obb_M) {
@@ -185,6 +196,43 @@ void writeModelObb(const std::string& path, const Obb& obb_M) {
     out << (r ? ", " : "") << "[" << T(r, 0) << ", " << T(r, 1) << ", " << T(r, 2) << ", " << T(r, 3) << "]";
   out << "]\n}\n";
   if (!out) throw Error("cannot write '" + path + "'; check that the run folder is writable");
+}
+
+/// What the watchdog's handler needs to write the run's end (core::Watchdog).
+struct OverrunStop {
+  const core::ResolvedConfig& config;
+  core::InstanceSet& instances;
+  core::RunLog& log;
+  const std::string& run_directory;
+  pipeline::Pipeline& modelling;
+  const HostCheckpoint& host;
+};
+
+/// On the watchdog's thread, the run's thread blocked for good in the call
+/// that overran: the stop reason, the partial model, metrics.json and the
+/// report; then the watchdog ends the process (Watchdog::kExitCode). No
+/// plugin is called (not even to evaluate against the truth): any call blocks now.
+void writeOverrunStop(const OverrunStop& stop, const core::CallOverrun& overrun) {
+  const std::string reason = overrun.describe() + "; resume with `aom run --resume " + stop.run_directory +
+                             "`, which repeats the step from the last checkpoint";
+  stop.log.error(reason);
+  if (!overrun.on_run_thread) {
+    stop.log.error("the call was not made by the run's thread, whose state is not written; the last checkpoint stays");
+    return;
+  }
+  const pipeline::Result result = stop.modelling.stopAfterOverrun(reason);
+  const double wall_s = stop.host.wallSeconds();
+  const double compute_s = wall_s - deviceSeconds(stop.instances.timings(), stop.config);
+  nlohmann::json metrics = runMetrics(result, stop.instances.timings(), wall_s, compute_s);
+  metrics["plugin_timeout"] = {{"instance", overrun.instance}, {"plugin", overrun.plugin}, {"kind", overrun.kind},
+                               {"call", overrun.operation},    {"limit_s", overrun.limit_s}};
+  try {
+    writeMetrics((fs::path(stop.run_directory) / "metrics.json").string(), metrics);
+    report::writeReportHtml(stop.run_directory);
+  } catch (const std::exception& error) {
+    stop.log.error(error.what());
+  }
+  stop.log.error("stopped: " + result.stop_reason + "; exit status " + std::to_string(core::Watchdog::kExitCode));
 }
 
 }  // namespace
@@ -228,6 +276,8 @@ int runModelling(const core::ResolvedConfig& config, core::InstanceSet& instance
   ObserverPair observers(recorder, first_frame);
   pipeline::Pipeline modelling(plugins, pipeline::settingsFrom(config.pipeline), log, run_directory, &observers,
                                checkpoints);
+  instances.watchdog().arm([stop = OverrunStop{config, instances, log, run_directory, modelling, host}](
+                               const core::CallOverrun& overrun) { writeOverrunStop(stop, overrun); });
   pipeline::Result result;
   try {
     result = modelling.run();
@@ -252,8 +302,12 @@ int runModelling(const core::ResolvedConfig& config, core::InstanceSet& instance
       log.warn(std::string("no evaluation against the truth: ") + error.what());
     }
   }
-  const std::string metrics_path = (fs::path(run_directory) / "metrics.json").string();
-  std::ofstream(metrics_path) << std::setw(2) << metrics << "\n";
+  try {
+    writeMetrics((fs::path(run_directory) / "metrics.json").string(), metrics);
+  } catch (const Error& error) {
+    log.error(error.what());
+    return 1;
+  }
   if (!result.loops.empty() && !result.model_M.empty()) {
     // The last loop's OBB is in the table frame at the end; the model in M.
     Obb obb_M = result.loops.back().obb;

@@ -3,11 +3,11 @@
 // Library-internal.
 //
 // A push into a round side meets it along the normal, which runs through the
-// axis: it shoves the body and hardly turns it (the tuna can: 2 deg in 16 of
-// the face pushes). What turns it is the finger's friction, so the finger
-// runs along a tangent, `depth` inside the rim: it enters the rim obliquely
-// and drags the side round with it (rubber on a can: the motion stays inside
-// the friction cone while the entry normal is within ~45 deg of the motion).
+// axis: it shoves the body and hardly turns it (the tuna can in a loop of face
+// pushes, acceptance sweep). What turns it is the finger's friction, so the
+// finger runs along a tangent, `depth` inside the rim: it enters the rim
+// obliquely and drags the side round with it while the motion stays inside
+// the friction cone of rubber on the body.
 #include <optional>
 #include <string>
 #include <vector>

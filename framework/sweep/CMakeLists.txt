@@ -13,7 +13,7 @@ add_library(aom_sweep STATIC
   src/revision.cpp
   src/slurm.cpp)
 target_include_directories(aom_sweep PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(aom_sweep PUBLIC aom::framework nlohmann_json::nlohmann_json)
+target_link_libraries(aom_sweep PUBLIC aom::framework nlohmann_json::nlohmann_json PRIVATE aom_report)
 set_target_properties(aom_sweep PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # The git revision this build is made from, recorded with every cell: HEAD

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "aom/sweep/report.hpp"
 #include "aom/sweep/results.hpp"
 #include "test_support.hpp"
 
@@ -193,6 +194,21 @@ TEST_F(HandMadeSweep, ReportIsSelfContainedWithAPlotPerMetricAndTheFailedCell) {
   EXPECT_GT(reports, 0u);
   EXPECT_NE(html.find("better__can__s3"), std::string::npos);
   EXPECT_NE(html.find("last line, with a comma"), std::string::npos);  // the failed cell's log tail
+}
+
+// The report's attributes are single-quoted: a label with an apostrophe must
+// not end one (the sweep report had its own escaping, without ').
+TEST(SweepReport, LabelsAreEscapedForAttributesQuotedEitherWay) {
+  SweepPlan plan;
+  plan.name = "quoted";
+  plan.variants = {"it's <new> & \"better\""};
+  plan.objects = {"can"};
+  plan.metrics = {"score"};
+  plan.baseline = plan.variants.front();
+  const std::string html = sweepReportHtml(plan, Collected{});
+  EXPECT_EQ(html.find("it's"), std::string::npos);
+  EXPECT_EQ(html.find("<new>"), std::string::npos);
+  EXPECT_NE(html.find("it&#39;s &lt;new&gt; &amp; &quot;better&quot;"), std::string::npos);
 }
 
 TEST(SweepResults, NumbersRoundTripAndCsvFieldsAreQuoted) {

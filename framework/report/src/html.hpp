@@ -5,11 +5,12 @@
 #include <string>
 #include <vector>
 
+#include <aom/report/html_text.hpp>
+
 #include "run_folder.hpp"
 
 namespace aom::report {
 
-std::string escaped(const std::string& text);
 /// `digits` significant digits; "–" for NaN.
 std::string shown(double value, int digits = 4);
 /// Fixed decimals; "–" for NaN.

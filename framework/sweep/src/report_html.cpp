@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include <aom/report/html_text.hpp>
+
 #include "aom/sweep/results.hpp"
 
 namespace aom::sweep {
@@ -12,19 +14,7 @@ namespace {
 // Okabe-Ito: distinguishable with the common colour-vision deficiencies.
 const char* const kColours[] = {"#0072B2", "#E69F00", "#009E73", "#CC79A7", "#D55E00", "#56B4E9", "#F0E442", "#000000"};
 
-std::string escape(const std::string& text) {
-  std::string out;
-  for (const char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
+using report::escaped;
 
 /// Four significant digits for tables (the CSVs keep every digit).
 std::string shown(double value) {
@@ -92,11 +82,11 @@ const char* kText = "font-family='sans-serif' font-size='11' fill='#333'";
 const char* kGroupText = "font-family='sans-serif' font-size='12' fill='#333'";
 
 void plotFrame(std::ostringstream& svg, const PlotLayout& p, const std::string& metric, const SweepPlan& plan) {
-  svg << "<text x='4' y='14' " << kText << " font-weight='bold'>" << escape(metric) << "</text>";
+  svg << "<text x='4' y='14' " << kText << " font-weight='bold'>" << escaped(metric) << "</text>";
   double x = p.left;
   for (std::size_t v = 0; v < plan.variants.size(); ++v) {  // legend, so that the plot stands alone
     svg << "<rect x='" << x << "' y='22' width='10' height='10' fill='" << colour(v) << "'/><text x='" << x + 14
-        << "' y='31' " << kText << ">" << escape(plan.variants[v]) << "</text>";
+        << "' y='31' " << kText << ">" << escaped(plan.variants[v]) << "</text>";
     x += 24 + 6.5 * double(plan.variants[v].size());
   }
   for (const double t : niceTicks(p.range.low, p.range.high)) {
@@ -112,7 +102,7 @@ void plotFrame(std::ostringstream& svg, const PlotLayout& p, const std::string& 
 /// The mean as a bar and the 95 % bootstrap interval as whiskers.
 void meanAndInterval(std::ostringstream& svg, const PlotLayout& p, double cx, const SummaryRow& row, const char* c) {
   svg << "<rect x='" << cx - 13 << "' y='" << p.y(row.mean) - 1.5 << "' width='26' height='3' fill='" << c << "'><title>"
-      << escape(row.variant) << ": mean " << shown(row.mean) << ", 95% CI [" << shown(row.ci_low) << ", "
+      << escaped(row.variant) << ": mean " << shown(row.mean) << ", 95% CI [" << shown(row.ci_low) << ", "
       << shown(row.ci_high) << "], n " << row.n << "</title></rect>";
   svg << "<line x1='" << cx << "' x2='" << cx << "' y1='" << p.y(row.ci_low) << "' y2='" << p.y(row.ci_high)
       << "' stroke='" << c << "' stroke-width='1.5'/>";
@@ -136,7 +126,7 @@ void quartileBox(std::ostringstream& svg, const PlotLayout& p, double cx, const 
   const double q1 = quantile(values, 0.25), q2 = quantile(values, 0.5), q3 = quantile(values, 0.75);
   svg << "<rect x='" << cx - 16 << "' y='" << p.y(q3) << "' width='32' height='" << std::max(0.5, p.y(q1) - p.y(q3))
       << "' fill='" << colour_text << "' fill-opacity='0.13' stroke='" << colour_text << "' stroke-opacity='0.5'><title>"
-      << escape(variant) << ", " << escape(group == kAllObjects ? "all objects" : group) << ": quartiles " << shown(q1)
+      << escaped(variant) << ", " << escaped(group == kAllObjects ? "all objects" : group) << ": quartiles " << shown(q1)
       << ", " << shown(q2) << ", " << shown(q3) << " (" << values.size() << " runs)</title></rect><line x1='" << cx - 16
       << "' x2='" << cx + 16 << "' y1='" << p.y(q2) << "' y2='" << p.y(q2) << "' stroke='" << colour_text
       << "' stroke-dasharray='3 2'/>";
@@ -151,8 +141,8 @@ void runDots(std::ostringstream& svg, const PlotLayout& p, double cx, const Coll
     const auto value = cell.number(metric);
     if (!value) continue;
     const double jitter = (double(k++ % 5) - 2) * 1.75;  // fixed offsets: the page is reproducible
-    svg << "<a href='" << escape(cellReportLink(cell)) << "'><circle cx='" << cx + 10 + jitter << "' cy='"
-        << p.y(*value) << "' r='2.6' fill='#fff' stroke='" << colour_text << "'><title>" << escape(cell.cell->id)
+    svg << "<a href='" << escaped(cellReportLink(cell)) << "'><circle cx='" << cx + 10 + jitter << "' cy='"
+        << p.y(*value) << "' r='2.6' fill='#fff' stroke='" << colour_text << "'><title>" << escaped(cell.cell->id)
         << ": " << shown(*value) << " (click: its report)</title></circle></a>";
   }
 }
@@ -171,11 +161,11 @@ std::string metricPlot(const SweepPlan& plan, const Collected& c, const std::str
 
   std::ostringstream svg;
   svg << "<svg xmlns='http://www.w3.org/2000/svg' width='" << p.width << "' height='" << p.top + p.plot_h + p.bottom
-      << "' role='img' aria-label='" << escape(metric) << " per variant and object'>";
+      << "' role='img' aria-label='" << escaped(metric) << " per variant and object'>";
   plotFrame(svg, p, metric, plan);
   for (std::size_t g = 0; g < groups.size(); ++g) {
     svg << "<text x='" << p.groupX(g) + p.group_w / 2 << "' y='" << p.top + p.plot_h + 18 << "' " << kGroupText
-        << " text-anchor='middle'>" << escape(groups[g] == kAllObjects ? "all objects" : groups[g])
+        << " text-anchor='middle'>" << escaped(groups[g] == kAllObjects ? "all objects" : groups[g])
         << "</text>";
     for (std::size_t v = 0; v < plan.variants.size(); ++v) {
       const double cx = p.groupX(g) + p.slot * (double(v) + 0.5);
@@ -196,7 +186,7 @@ std::string legend(const SweepPlan& plan) {
   std::ostringstream out;
   out << "<p class=legend>";
   for (std::size_t v = 0; v < plan.variants.size(); ++v)
-    out << "<span><i style='background:" << colour(v) << "'></i>" << escape(plan.variants[v])
+    out << "<span><i style='background:" << colour(v) << "'></i>" << escaped(plan.variants[v])
         << (plan.variants[v] == plan.baseline ? " (baseline)" : "") << "</span>";
   out << " &nbsp; bar: mean · whiskers: 95% bootstrap CI · box: quartiles and median of the runs · circles: runs "
          "(click one for its report)</p>";
@@ -209,8 +199,8 @@ std::string comparisonTable(const Collected& c) {
          "<th>variant mean</th><th>mean difference</th><th>95% CI</th><th>Wilcoxon p</th></tr>";
   for (const auto& r : c.comparisons) {
     const bool significant = r.pairs > 0 && r.wilcoxon.p_value < 0.05;
-    out << "<tr><td>" << escape(r.metric) << "</td><td>" << escape(r.object) << "</td><td>" << escape(r.variant) << " − "
-        << escape(r.baseline) << "</td><td>" << r.pairs << "</td><td>" << shown(r.baseline_mean) << "</td><td>"
+    out << "<tr><td>" << escaped(r.metric) << "</td><td>" << escaped(r.object) << "</td><td>" << escaped(r.variant) << " − "
+        << escaped(r.baseline) << "</td><td>" << r.pairs << "</td><td>" << shown(r.baseline_mean) << "</td><td>"
         << shown(r.variant_mean) << "</td><td>" << shown(r.mean_difference) << "</td><td>[" << shown(r.ci_low) << ", "
         << shown(r.ci_high) << "]</td><td" << (significant ? " class=sig" : "") << ">" << shown(r.wilcoxon.p_value)
         << (r.pairs > 0 && !r.wilcoxon.exact ? " (normal approx.)" : "") << "</td></tr>";
@@ -224,7 +214,7 @@ std::string summaryTable(const Collected& c) {
   out << "<div class=scroll><table><tr><th>metric</th><th>variant</th><th>object</th><th>success</th><th>n</th><th>mean</th><th>sd</th>"
          "<th>95% CI</th><th>median</th><th>min</th><th>max</th></tr>";
   for (const auto& r : c.summary)
-    out << "<tr><td>" << escape(r.metric) << "</td><td>" << escape(r.variant) << "</td><td>" << escape(r.object)
+    out << "<tr><td>" << escaped(r.metric) << "</td><td>" << escaped(r.variant) << "</td><td>" << escaped(r.object)
         << "</td><td>" << r.succeeded << "/" << r.runs << "</td><td>" << r.n << "</td><td>" << shown(r.mean) << "</td><td>"
         << shown(r.sd) << "</td><td>[" << shown(r.ci_low) << ", " << shown(r.ci_high) << "]</td><td>" << shown(r.median)
         << "</td><td>" << shown(r.min) << "</td><td>" << shown(r.max) << "</td></tr>";
@@ -240,14 +230,14 @@ std::string failedCells(const Collected& c) {
     if (!any) out << "<h2>Cells that did not finish</h2>";
     any = true;
     const CellRecord& r = *cell.record;
-    out << "<details><summary><b>" << escape(cell.cell->id) << "</b>: " << toString(cell.status);
-    if (!r.signal.empty()) out << ", killed by " << escape(r.signal);
+    out << "<details><summary><b>" << escaped(cell.cell->id) << "</b>: " << toString(cell.status);
+    if (!r.signal.empty()) out << ", killed by " << escaped(r.signal);
     else if (r.exit_code >= 0) out << ", exit " << r.exit_code;
-    if (!r.note.empty()) out << " (" << escape(r.note) << ")";
+    if (!r.note.empty()) out << " (" << escaped(r.note) << ")";
     out << "</summary><p><code>";
-    for (const auto& a : r.command) out << escape(a) << " ";
+    for (const auto& a : r.command) out << escaped(a) << " ";
     out << "</code></p><pre>";
-    for (const auto& line : r.log_tail) out << escape(line) << "\n";
+    for (const auto& line : r.log_tail) out << escaped(line) << "\n";
     out << "</pre></details>";
   }
   return out.str();
@@ -256,18 +246,18 @@ std::string failedCells(const Collected& c) {
 std::string cellTable(const SweepPlan& plan, const Collected& c) {
   std::ostringstream out;
   out << "<div class=scroll><table><tr><th>#</th><th>cell</th><th>status</th><th>wall</th>";
-  for (const auto& m : plan.metrics) out << "<th>" << escape(m) << "</th>";
+  for (const auto& m : plan.metrics) out << "<th>" << escaped(m) << "</th>";
   out << "</tr>";
   for (const auto& cell : c.cells) {
-    const std::string id = cell.finished() ? "<a href='" + escape(cellReportLink(cell)) + "'>" + escape(cell.cell->id) + "</a>"
-                                           : escape(cell.cell->id);
-    out << "<tr><td>" << cell.cell->index << "</td><td>" << id << " <small><a href='cells/" << escape(cell.cell->id)
+    const std::string id = cell.finished() ? "<a href='" + escaped(cellReportLink(cell)) + "'>" + escaped(cell.cell->id) + "</a>"
+                                           : escaped(cell.cell->id);
+    out << "<tr><td>" << cell.cell->index << "</td><td>" << id << " <small><a href='cells/" << escaped(cell.cell->id)
         << "/cell.log'>log</a></small></td><td"
         << (cell.finished() ? "" : " class=bad") << ">" << toString(cell.status) << "</td><td>"
         << (cell.record && cell.record->wall_s > 0 ? shown(cell.record->wall_s) + " s" : "") << "</td>";
     for (const auto& m : plan.metrics) {
       const auto it = cell.metrics.find(m);
-      out << "<td>" << (it == cell.metrics.end() ? "" : it->second.kind == MetricValue::Kind::Number ? shown(it->second.number) : escape(it->second.text)) << "</td>";
+      out << "<td>" << (it == cell.metrics.end() ? "" : it->second.kind == MetricValue::Kind::Number ? shown(it->second.number) : escaped(it->second.text)) << "</td>";
     }
     out << "</tr>";
   }
@@ -285,13 +275,13 @@ std::string summaryCard(const SweepPlan& plan, const Collected& c) {
                                      : std::string())
       << (c.not_finished > 0 ? " · " + std::to_string(c.not_finished) + " not finished yet" : std::string())
       << "</p><div class=scroll><table><tr><th>variant</th><th>cells ok</th>";
-  for (const auto& m : plan.metrics) out << "<th>" << escape(m) << "<br><small>mean [95% CI]</small></th>";
+  for (const auto& m : plan.metrics) out << "<th>" << escaped(m) << "<br><small>mean [95% CI]</small></th>";
   out << "</tr>";
   for (std::size_t v = 0; v < plan.variants.size(); ++v) {
     const std::string& variant = plan.variants[v];
     const SummaryRow* first = plan.metrics.empty() ? nullptr : findSummary(c, plan.metrics.front(), variant, kAllObjects);
     out << "<tr><td><i style='display:inline-block;width:10px;height:10px;background:" << colour(v) << "'></i> "
-        << escape(variant) << (variant == plan.baseline ? " (baseline)" : "") << "</td><td>"
+        << escaped(variant) << (variant == plan.baseline ? " (baseline)" : "") << "</td><td>"
         << (first ? std::to_string(first->succeeded) + "/" + std::to_string(first->runs) : "–") << "</td>";
     for (const auto& m : plan.metrics) {
       const SummaryRow* row = findSummary(c, m, variant, kAllObjects);
@@ -324,22 +314,22 @@ std::string sweepReportHtml(const SweepPlan& plan, const Collected& c) {
   std::string revision;
   for (const auto& cell : c.cells)
     if (cell.record && !cell.record->git_revision.empty()) revision = cell.record->git_revision;
-  html << "<!doctype html><html lang=en><head><meta charset='utf-8'><title>aom sweep " << escape(plan.name)
+  html << "<!doctype html><html lang=en><head><meta charset='utf-8'><title>aom sweep " << escaped(plan.name)
        << "</title><style>" << kStyle << "</style></head><body>";
-  html << "<h1>aom sweep <code>" << escape(plan.name) << "</code></h1>";
-  if (!plan.description.empty()) html << "<p>" << escape(plan.description) << "</p>";
-  html << "<p class=meta>" << escape(plan.source) << " · " << plan.variants.size() << " variants × " << plan.objects.size()
+  html << "<h1>aom sweep <code>" << escaped(plan.name) << "</code></h1>";
+  if (!plan.description.empty()) html << "<p>" << escaped(plan.description) << "</p>";
+  html << "<p class=meta>" << escaped(plan.source) << " · " << plan.variants.size() << " variants × " << plan.objects.size()
        << " objects · " << plan.cells.size() << " cells: " << c.ok << " ok, " << c.failed << " failed, " << c.timed_out
-       << " timed out, " << c.not_finished << " not finished · revision " << escape(revision.empty() ? "unknown" : revision)
+       << " timed out, " << c.not_finished << " not finished · revision " << escaped(revision.empty() ? "unknown" : revision)
        << " · bootstrap " << plan.bootstrap.samples << " resamples, seed " << plan.bootstrap.seed << "</p>";
   html << summaryCard(plan, c);
-  for (const auto& w : c.warnings) html << "<p class=warn>" << escape(w) << "</p>";
+  for (const auto& w : c.warnings) html << "<p class=warn>" << escaped(w) << "</p>";
   html << "<h2>Metrics per object</h2>" << legend(plan) << "<div class=plots>";
   for (const auto& metric : plan.metrics)
     html << "<div>" << metricPlot(plan, c, metric) << "</div>";
   html << "</div>";
   if (!c.comparisons.empty())
-    html << "<h2>Paired comparisons with the baseline (" << escape(plan.baseline)
+    html << "<h2>Paired comparisons with the baseline (" << escaped(plan.baseline)
          << ")</h2><p class=meta>pairs: the same object, seed and repeat; difference = variant − baseline; two-sided "
             "Wilcoxon signed-rank test (exact); bold: p &lt; 0.05, uncorrected for multiple comparisons</p>"
          << comparisonTable(c);

@@ -44,17 +44,12 @@
 
 #include "push_scale.hpp"
 #include "round_footprint.hpp"
+#include "text.hpp"
 
 namespace aom::plugins {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
-
-std::string fixed(double value, int digits) {
-  std::ostringstream out;
-  out << std::fixed << std::setprecision(digits) << value;
-  return out.str();
-}
 
 /// The q-quantile (0..1) of `values`; nth_element keeps it O(n) and exact.
 double quantile(std::vector<double> values, double q) {

@@ -1,4 +1,5 @@
 #include "round_footprint.hpp"
+#include "text.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -11,12 +12,6 @@ namespace aom::plugins {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
-
-std::string fixed(double value, int digits) {
-  std::ostringstream out;
-  out << std::fixed << std::setprecision(digits) << value;
-  return out.str();
-}
 
 /// Kasa's algebraic circle fit (least squares on x^2 + y^2 + D x + E y + F = 0),
 /// about the points' mean for conditioning. False when the points are collinear.

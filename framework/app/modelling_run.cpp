@@ -79,6 +79,16 @@ class RunRecorder final : public pipeline::Observer {
     if (truth_ != nullptr) appendPoses((fs::path(folder_) / "truth_poses.csv").string(), pending_truth_);
     pending_truth_.clear();
   }
+  /// After the run: the truth of the frames a loop kept but never finished
+  /// (a first loop stopped with fewer than 3 frames keeps them in model.ply),
+  /// so the evaluation can place the model; poses.csv is created (its header)
+  /// when no loop finished, and then lists no frame.
+  void finish() {
+    if (truth_ != nullptr && !pending_truth_.empty())
+      appendPoses((fs::path(folder_) / "truth_poses.csv").string(), pending_truth_);
+    pending_truth_.clear();
+    appendPoses((fs::path(folder_) / "poses.csv").string(), {});
+  }
   std::vector<std::string> files() const {
     std::vector<std::string> names{"poses.csv", "truth_poses.csv"};
     if (recording_)
@@ -285,6 +295,7 @@ int runModelling(const core::ResolvedConfig& config, core::InstanceSet& instance
     log.error(error.what());
     return 1;
   }
+  recorder.finish();
   if (const recording::Writer* written = recorder.recording()) {
     log.info("recorded " + std::to_string(written->frames()) + " frames into " + run_directory);
     if (written->depthsOutOfRange() > 0)

@@ -116,6 +116,7 @@ nlohmann::json evaluateAgainstTruth(const std::string& run_folder, const Triangl
     m["frame_errors"].push_back(
         {{"loop", e.loop + 1}, {"frame", e.frame}, {"rotation_deg", error.rotation_deg}, {"translation_mm", error.translation_mm}});
   }
+  if (rotations.empty()) return m;  // no loop finished: no estimated frame pose to judge, and no 0 that says "exact"
   m["frame_rotation_deg_median"] = median(rotations);
   m["frame_translation_mm_median"] = median(translations);
   return m;

@@ -73,6 +73,28 @@ TEST(ActionChecks, AnObjectPushedOutOfTheWorkspaceIsLostToTheSegmenter) {
   EXPECT_EQ(lost[0].rfind("1,push 3,", 0), 0u) << lost[0];
 }
 
+// A first loop that ends before it could be closed still leaves its model
+// judged against the truth: the frames it kept have their true poses in
+// truth_poses.csv, and no frame error stands in for the poses never estimated.
+TEST(ActionChecks, AFirstLoopLostEarlyIsStillEvaluatedAgainstTheTruth) {
+  TempFolder folder("lost_early");
+  const fs::path out = folder.path() / "run";
+  const CommandResult result = runAom(kFastRun +
+                                      "--set world.test_disturbance=off_table --set world.test_disturbance_after=1 "
+                                      "--out " + out.string());
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const nlohmann::json metrics = metricsOf(out);
+  EXPECT_NE(metrics["stop_reason"].get<std::string>().find("stopped in loop 1"), std::string::npos)
+      << metrics["stop_reason"];
+  ASSERT_TRUE(metrics.contains("completeness_3mm")) << metrics.dump();
+  EXPECT_GT(metrics["completeness_3mm"].get<double>(), 0.1) << "one view of the box";
+  EXPECT_LT(metrics["completeness_3mm"].get<double>(), 0.9);
+  EXPECT_GT(metrics["precision_3mm"].get<double>(), 0.9) << "what it saw lies on the box";
+  EXPECT_TRUE(metrics["frame_errors"].empty());
+  EXPECT_FALSE(metrics.contains("frame_rotation_deg_median"));
+  EXPECT_NE(fileText(out / "truth_poses.csv").find("\n1,0,"), std::string::npos) << fileText(out / "truth_poses.csv");
+}
+
 // After the arm has put the box on the side it was asked for, the world turns
 // it a quarter turn about the table's x axis: it stands on its end. The
 // camera finds that the intended stance cannot be (it would fill space the

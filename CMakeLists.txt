@@ -11,6 +11,10 @@ project(aom VERSION 0.1.0 DESCRIPTION "Automatic object modelling: perception + 
 option(AOM_BUILD_TESTS "Build the test suite" ON)
 option(AOM_BUILD_BENCHMARKS "Build the benchmarks" OFF)
 option(AOM_BUILD_EXAMPLES "Build examples/ in-tree (they also build out of tree against the installed SDK)" ON)
+# libFuzzer targets for the readers of outside data (tests/fuzz, `make fuzz`):
+# clang only, in their own build folder; builds the readers' sources and
+# nothing else (no framework libraries, plugins, examples or tests).
+option(AOM_FUZZ "Build only the libFuzzer targets of tests/fuzz (clang; use its own build folder)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -38,6 +42,10 @@ set(AOM_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/aom/plugins)
 add_compile_options(-Wall -Wextra -Wpedantic)
 
 add_subdirectory(sdk)
+if(AOM_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 include(sdk/cmake/aomPlugin.cmake)
 add_subdirectory(framework)
 add_subdirectory(plugins)

@@ -5,7 +5,7 @@ JOBS ?= $(shell nproc)
 CMAKE_ARGS ?=
 AOM := $(BUILD_DIR)/bin/aom
 
-.PHONY: all deps configure build run test bench acceptance clean
+.PHONY: all deps configure build run test bench acceptance fuzz clean
 
 all: build
 
@@ -36,6 +36,16 @@ bench: deps
 	cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release -DAOM_BUILD_BENCHMARKS=ON $(CMAKE_ARGS)
 	cmake --build $(BUILD_DIR) -j $(JOBS)
 	@for bench in $(BUILD_DIR)/bin/aom_bench_* $(BUILD_DIR)/bin/aom-bench-*; do echo "== $$bench"; "$$bench" || exit 1; done
+
+# libFuzzer targets of tests/fuzz (clang, ASan + UBSan) in their own folder;
+# each runs FUZZ_SECONDS on its seed corpus; prints executions, seconds, crashes.
+FUZZ_BUILD_DIR ?= build-fuzz
+FUZZ_SECONDS ?= 600
+FUZZ_TARGETS ?=
+fuzz: deps
+	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DAOM_FUZZ=ON $(CMAKE_ARGS)
+	cmake --build $(FUZZ_BUILD_DIR) -j $(JOBS)
+	bash scripts/run_fuzz.sh $(FUZZ_BUILD_DIR) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
 
 clean:
 	rm -rf $(BUILD_DIR)

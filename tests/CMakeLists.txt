@@ -231,6 +231,14 @@ if(TARGET aom_recording AND TARGET aom_replay)
   endforeach()
 endif()
 
+# What the fuzz targets (tests/fuzz, `make fuzz`) found in the readers, fed again.
+if(TARGET aom_pipeline AND TARGET aom_scene AND TARGET aom_report AND TARGET aom_evaluation)
+  aom_test(aom_reader_findings_tests SOURCES unit/reader_findings_test.cpp)
+  target_include_directories(aom_reader_findings_tests PRIVATE
+    ${PROJECT_SOURCE_DIR}/framework/report/src ${PROJECT_SOURCE_DIR}/framework/pipeline/src)
+  target_link_libraries(aom_reader_findings_tests PRIVATE aom_pipeline aom_scene aom_report aom_evaluation)
+endif()
+
 # Real frames in (issue 21): aom import, the table plane, aom segment and the
 # calibration check, on folders the tests write and on ../shared/data/real.
 if(TARGET aom_scene AND TARGET aom_replay AND TARGET aom_table_cluster)

@@ -1,5 +1,7 @@
 // Reading PLY vertices back (binary little-endian), for round trips and for
 // clouds other tools wrote in that format.
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -117,6 +119,10 @@ std::size_t readRecord(const Element& element, const char* data, const char* end
   return offset;
 }
 
+/// A colour channel as written (float colours outside 0-255 are clamped, NaN is 0): converting
+/// an out-of-range value to uint8 directly would be undefined behaviour.
+std::uint8_t channel(double value) { return std::uint8_t(std::isnan(value) ? 0.0 : std::clamp(value, 0.0, 255.0)); }
+
 bool hasAll(const Element& e, std::initializer_list<const char*> names) {
   for (const char* name : names) {
     bool found = false;
@@ -138,6 +144,7 @@ PointCloud readPlyCloud(const std::string& path) {
   std::map<std::string, double> v;
   for (const auto& e : elements) {
     if (e.name != "vertex") {  // skip elements before the vertices
+      if (e.properties.empty()) continue;  // rows of no bytes: nothing to skip (a count of 10^18 would never end)
       for (std::size_t i = 0; i < e.count; ++i) data += readRecord(e, data, end, path, v);
       continue;
     }
@@ -147,7 +154,7 @@ PointCloud readPlyCloud(const std::string& path) {
     for (std::size_t i = 0; i < e.count; ++i) {
       data += readRecord(e, data, end, path, v);
       cloud.xyz.emplace_back(float(v["x"]), float(v["y"]), float(v["z"]));
-      if (colors) cloud.rgb.push_back({std::uint8_t(v["red"]), std::uint8_t(v["green"]), std::uint8_t(v["blue"])});
+      if (colors) cloud.rgb.push_back({channel(v["red"]), channel(v["green"]), channel(v["blue"])});
       if (normals) cloud.normals.emplace_back(float(v["nx"]), float(v["ny"]), float(v["nz"]));
     }
     return cloud;

@@ -6,6 +6,7 @@
 #include <zlib.h>
 
 #include <cerrno>
+#include <cstddef>
 #include <cstring>
 #include <filesystem>
 #include <initializer_list>
@@ -110,6 +111,19 @@ void getPoints(StateReader& in, FrameRecord& f) {
 namespace {
 void put(StateWriter& out, const Feasibility& f) { out.put(f.feasible), out.put(f.score), out.put(f.reason); }
 void get(StateReader& in, Feasibility& f) { in.get(f.feasible), in.get(f.score), in.get(f.reason); }
+/// Written as its bytes (two ObbSide and a bool); read back checked, since a
+/// side beyond -Z would index past toString's names and a bool byte other
+/// than 0 or 1 is not a bool.
+void get(StateReader& in, SupportTask& task) {
+  static_assert(sizeof(SupportTask) == 3, "SupportTask is written as 3 bytes: approach, support, tip");
+  std::uint8_t bytes[sizeof(SupportTask)];
+  in.getBytes(bytes, sizeof bytes);
+  const auto side = [](std::uint8_t b) { return b <= std::uint8_t(ObbSide::NegZ); };
+  if (!side(bytes[offsetof(SupportTask, approach)]) || !side(bytes[offsetof(SupportTask, support)]) ||
+      bytes[offsetof(SupportTask, tip)] > 1)
+    in.corrupt();
+  std::memcpy(static_cast<void*>(&task), bytes, sizeof bytes);
+}
 }  // namespace
 
 void put(StateWriter& out, const planning::CandidateEvaluation& c) {
@@ -122,7 +136,7 @@ void put(StateWriter& out, const planning::CandidateEvaluation& c) {
 }
 void get(StateReader& in, planning::CandidateEvaluation& c) {
   TaskFactors& f = c.factors;
-  in.get(f.task), in.get(f.overlap_voxels), in.get(f.new_surface_voxels), in.get(f.occupied_voxels_total);
+  get(in, f.task), in.get(f.overlap_voxels), in.get(f.new_surface_voxels), in.get(f.occupied_voxels_total);
   in.get(f.ocplane_voxels_total), in.get(f.quality);
   get(in, f.grasp), get(in, f.stability), get(in, f.pushability);
   in.get(f.motion.reachable), in.get(f.motion.path_cost), in.get(f.motion.reason);

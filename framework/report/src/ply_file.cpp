@@ -1,5 +1,7 @@
 #include "ply_file.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -48,6 +50,17 @@ double readScalar(std::istream& in, const std::string& type, const std::string& 
   return as<double>(bytes);
 }
 
+/// A count or vertex index read from the data: a whole number from 0 to `limit`, else the file is damaged.
+std::size_t wholeNumber(double value, double limit, const char* what, const std::string& file) {
+  if (!(value >= 0.0 && value <= limit) || value != std::floor(value))
+    throw Error(file + ": a " + what + " in the PLY data is " + std::to_string(value) +
+                ", not a whole number from 0 to " + std::to_string(std::uint64_t(limit)) + "; the file is damaged, write it again");
+  return std::size_t(value);
+}
+
+/// A colour channel: 0-255 as written (values outside are clamped, NaN is 0).
+std::uint8_t channel(double value) { return std::uint8_t(std::isnan(value) ? 0.0 : std::clamp(value, 0.0, 255.0)); }
+
 std::vector<Element> readHeader(std::istream& in, const std::string& file) {
   std::string line;
   if (!std::getline(in, line) || line != "ply") throw Error(file + ": not a PLY file (the first line is not 'ply')");
@@ -62,7 +75,8 @@ std::vector<Element> readHeader(std::istream& in, const std::string& file) {
         throw Error(file + ": PLY format '" + word + "'; the report reads binary_little_endian, as aom writes it");
     } else if (word == "element") {
       Element e;
-      words >> e.name >> e.count;
+      if (!(words >> e.name >> e.count))
+        throw Error(file + ": the PLY header line '" + line + "' is not 'element NAME COUNT'");
       elements.push_back(e);
     } else if (word == "property" && !elements.empty()) {
       Property p;
@@ -73,12 +87,30 @@ std::vector<Element> readHeader(std::istream& in, const std::string& file) {
     }
   }
   if (line != "end_header") throw Error(file + ": the PLY header has no end_header line");
+  // Every element's rows take at least one byte each: a count beyond what the file holds is refused
+  // before anything is allocated for it.
+  const std::streamoff at = in.tellg();
+  in.seekg(0, std::ios::end);
+  const auto left = std::uint64_t(in.tellg() - at);
+  in.seekg(at);
+  std::uint64_t needed = 0;
+  for (const Element& e : elements) {
+    std::uint64_t row = 0;
+    for (const Property& p : e.properties) row += sizeOf(p.list_count_type.empty() ? p.type : p.list_count_type, file);
+    row = std::max<std::uint64_t>(row, 1);  // an element without properties is refused past the file's size too
+    if (e.count > (left - std::min(left, needed)) / row)
+      throw Error(file + ": the PLY header announces " + std::to_string(e.count) + " " + e.name + " rows, more than its " +
+                  std::to_string(left) + " bytes of data hold; the file is cut short or damaged, write it again");
+    needed += e.count * row;
+  }
   return elements;
 }
 
 void readVertices(std::istream& in, const Element& e, const std::string& scalar_name, PlyContent& out, const std::string& file) {
   bool colours = false;
-  for (const auto& p : e.properties) colours = colours || p.name == "red";
+  // Any of the three channels makes the colours (a missing one stays 0): a file with green but no red
+  // would otherwise write into colours never allocated.
+  for (const auto& p : e.properties) colours = colours || p.name == "red" || p.name == "green" || p.name == "blue";
   out.xyz.resize(e.count);
   if (colours) out.rgb.resize(e.count);
   for (const auto& p : e.properties)
@@ -90,9 +122,9 @@ void readVertices(std::istream& in, const Element& e, const std::string& scalar_
       if (p.name == "x") out.xyz[i][0] = float(v);
       else if (p.name == "y") out.xyz[i][1] = float(v);
       else if (p.name == "z") out.xyz[i][2] = float(v);
-      else if (p.name == "red") out.rgb[i][0] = std::uint8_t(v);
-      else if (p.name == "green") out.rgb[i][1] = std::uint8_t(v);
-      else if (p.name == "blue") out.rgb[i][2] = std::uint8_t(v);
+      else if (p.name == "red") out.rgb[i][0] = channel(v);
+      else if (p.name == "green") out.rgb[i][1] = channel(v);
+      else if (p.name == "blue") out.rgb[i][2] = channel(v);
       else if (p.name == scalar_name) out.scalar[i] = float(v);
     }
 }
@@ -104,9 +136,9 @@ void readFaces(std::istream& in, const Element& e, PlyContent& out, const std::s
         readScalar(in, p.type, file);
         continue;
       }
-      const auto n = std::size_t(readScalar(in, p.list_count_type, file));
+      const std::size_t n = wholeNumber(readScalar(in, p.list_count_type, file), 65535.0, "face's corner count", file);
       std::vector<std::uint32_t> corners(n);
-      for (auto& c : corners) c = std::uint32_t(readScalar(in, p.type, file));
+      for (auto& c : corners) c = std::uint32_t(wholeNumber(readScalar(in, p.type, file), 4294967295.0, "vertex index", file));
       for (std::size_t k = 2; k < n; ++k) out.triangles.push_back({corners[0], corners[k - 1], corners[k]});
     }
 }

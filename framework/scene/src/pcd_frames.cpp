@@ -1,5 +1,10 @@
 // Organised PCD clouds (PCL io) into frames, and the intrinsics their grid gives.
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <sstream>
 
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/conversions.h>
@@ -45,9 +50,90 @@ Line fitLine(const std::vector<double>& x, const std::vector<double>& y) {
   return line;
 }
 
+/// The PCD header checked before PCL reads the file: PCL 1.13's PCDReader
+/// dereferences null on an empty file and trusts the sizes it is given, so
+/// what it would crash on is refused here by name (found by tests/fuzz/fuzz_pcd).
+void checkPcdHeader(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(path + ": cannot open the PCD file; check the path");
+  const std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  const auto refuse = [&](const std::string& problem) {
+    throw Error(path + ": not a readable PCD file (" + problem + "); give an organised cloud as PCL's grabbers write it "
+                "(FIELDS x y z rgb(a), WIDTH 640, HEIGHT 480)");
+  };
+  std::size_t at = 0, fields = 0, point_bytes = 0;
+  std::vector<std::uint64_t> sizes, counts;
+  std::uint64_t width = 0, height = 0, points = 0;
+  bool has_points = false;
+  std::string data;
+  while (data.empty()) {
+    if (at >= bytes.size()) refuse("the header has no DATA line");
+    const std::size_t eol = std::min(bytes.find('\n', at), bytes.size());
+    std::istringstream line(bytes.substr(at, eol - at));
+    at = eol + 1;
+    std::string key;
+    if (!(line >> key) || key[0] == '#') continue;
+    std::vector<std::string> words;
+    for (std::string word; line >> word;) words.push_back(word);
+    const auto number = [&](const std::string& word, std::uint64_t limit) {
+      std::uint64_t value = 0;
+      std::size_t used = 0;
+      try {
+        value = std::stoull(word, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != word.size() || word[0] == '-' || value > limit)
+        refuse(key + " '" + word + "' is not a whole number up to " + std::to_string(limit));
+      return value;
+    };
+    if (key == "FIELDS") {
+      fields = words.size();
+    } else if (key == "SIZE" || key == "COUNT") {
+      auto& list = key == "SIZE" ? sizes : counts;
+      for (const auto& w : words) list.push_back(number(w, key == "SIZE" ? 8 : 1u << 20));
+    } else if (key == "TYPE") {
+      for (const auto& w : words)
+        if (w != "I" && w != "U" && w != "F") refuse("TYPE '" + w + "' is not I, U or F");
+    } else if (key == "WIDTH" || key == "HEIGHT" || key == "POINTS") {
+      if (words.size() != 1) refuse(key + " needs one number");
+      const std::uint64_t value = number(words[0], 1u << 28);
+      (key == "WIDTH" ? width : key == "HEIGHT" ? height : points) = value;
+      has_points = has_points || key == "POINTS";
+    } else if (key == "DATA") {
+      if (words.size() != 1 || (words[0] != "ascii" && words[0] != "binary" && words[0] != "binary_compressed"))
+        refuse("DATA must be ascii, binary or binary_compressed");
+      data = words[0];
+    }
+  }
+  if (fields == 0) refuse("no FIELDS");
+  if (sizes.size() != fields) refuse("SIZE gives " + std::to_string(sizes.size()) + " sizes for " + std::to_string(fields) + " fields");
+  if (!counts.empty() && counts.size() != fields) refuse("COUNT does not give one count a field");
+  for (std::size_t i = 0; i < fields; ++i) {
+    if (sizes[i] != 1 && sizes[i] != 2 && sizes[i] != 4 && sizes[i] != 8) refuse("a SIZE other than 1, 2, 4 or 8");
+    if (!counts.empty() && counts[i] == 0) refuse("a COUNT of 0");
+    point_bytes += sizes[i] * (counts.empty() ? 1 : counts[i]);
+  }
+  if (width == 0 || height == 0) refuse("WIDTH and HEIGHT must be given and above 0");
+  if (width * height > (1u << 28)) refuse("WIDTH x HEIGHT above 2^28 points");
+  if (has_points && points != width * height) refuse("POINTS is not WIDTH x HEIGHT");
+  const std::uint64_t left = bytes.size() - std::min(at, bytes.size());
+  if (data == "binary" && left < width * height * point_bytes)
+    refuse("its binary data holds " + std::to_string(left) + " bytes, WIDTH x HEIGHT points need " +
+           std::to_string(width * height * point_bytes) + ": the file is cut short");
+  if (data == "binary_compressed") {
+    std::uint32_t compressed = 0, uncompressed = 0;
+    if (left < 8) refuse("binary_compressed data without its sizes");
+    std::memcpy(&compressed, bytes.data() + at, 4), std::memcpy(&uncompressed, bytes.data() + at + 4, 4);
+    if (compressed > left - 8 || uncompressed != width * height * point_bytes)
+      refuse("its binary_compressed sizes do not match the file and the header");
+  }
+}
+
 }  // namespace
 
 OrganisedCloud readOrganisedPcd(const std::string& path) {
+  checkPcdHeader(path);
   pcl::PCLPointCloud2 blob;
   if (pcl::io::loadPCDFile(path, blob) != 0)
     throw Error(path + ": not a readable PCD file (PCL's loadPCDFile failed); give an organised cloud as PCL's grabbers "

@@ -62,6 +62,14 @@ class StateReader {
   void get(T& value) {
     getBytes(&value, sizeof value);
   }
+  /// A bool is one byte, 0 or 1: any other value is damage, not a truth value
+  /// (loading it as a bool would be undefined behaviour).
+  void get(bool& value) {
+    std::uint8_t byte = 0;
+    getBytes(&byte, 1);
+    if (byte > 1) corrupt();
+    value = byte == 1;
+  }
   void get(std::string& text) {
     text.resize(length(1));
     getBytes(text.data(), text.size());

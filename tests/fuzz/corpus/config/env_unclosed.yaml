@@ -1,0 +1,4 @@
+# ${ without a closing brace
+arm:
+  plugin: fixture_arm
+  outcomes: ${HOME

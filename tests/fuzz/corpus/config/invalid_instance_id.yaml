@@ -1,0 +1,3 @@
+# instance ids are lower_snake_case
+Camera2:
+  plugin: fixture_camera

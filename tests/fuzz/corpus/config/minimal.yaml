@@ -1,0 +1,2 @@
+# One instance, everything else defaulted.
+arm: {plugin: fixture_arm}

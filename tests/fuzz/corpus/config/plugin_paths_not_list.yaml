@@ -1,0 +1,2 @@
+# plugin_paths is a list
+plugin_paths: no_such_plugin_folder

@@ -1,0 +1,2 @@
+# record is true or false (as aom run --record)
+record: yes

@@ -1,0 +1,3 @@
+# a config is a map, not a list
+- camera
+- arm

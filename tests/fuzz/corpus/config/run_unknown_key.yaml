@@ -1,0 +1,3 @@
+# run accepts name and root
+run:
+  nmae: trial

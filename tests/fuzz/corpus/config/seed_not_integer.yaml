@@ -1,0 +1,2 @@
+# seeds are integers
+seed: seven

@@ -1,0 +1,130 @@
+// What the fuzz targets of tests/fuzz found in the readers, each fed again as
+// found (tests/fuzz/regressions/) or in its smallest form: a named
+// aom::Error, or the file read as it should be; never undefined behaviour.
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include <aom/errors.hpp>
+#include <aom/state.hpp>
+
+#include "aom/evaluation/metrics.hpp"
+#include "aom/scene/frame_sources.hpp"
+#include "ply_file.hpp"
+#include "state_codec.hpp"
+
+namespace {
+namespace fs = std::filesystem;
+
+const fs::path kFindings = fs::path(AOM_SOURCE_DIR) / "tests" / "fuzz" / "regressions";
+
+std::string bytesOf(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+fs::path written(const std::string& name, const std::string& bytes) {
+  const fs::path file = fs::temp_directory_path() / ("aom_reader_findings_" + name);
+  std::ofstream(file, std::ios::binary | std::ios::trunc) << bytes;
+  return file;
+}
+
+template <class F>
+std::string errorOf(F&& f) {
+  try {
+    f();
+  } catch (const aom::Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// fuzz_checkpoint: the pipeline state's `stopped` flag was a byte of 63, loaded as a bool (UBSan).
+TEST(ReaderFindings, ACheckpointBoolOtherThan0Or1IsDamageNotATruthValue) {
+  const std::string found = bytesOf(kFindings / "checkpoint_bool_63.bin").substr(1);  // byte 0: the target's mode
+  aom::StateReader in(found, "the pipeline");
+  in.read<int>();
+  Eigen::Matrix4d prior;
+  in.get(prior);
+  EXPECT_NE(errorOf([&] { in.read<bool>(); }).find("the saved state of the pipeline is damaged"), std::string::npos);
+
+  aom::StateWriter out;
+  out.put(true), out.put(false);
+  const std::string good = out.take();
+  aom::StateReader back(good, "flags");
+  EXPECT_TRUE(back.read<bool>());
+  EXPECT_FALSE(back.read<bool>());
+}
+
+// fuzz_checkpoint: a candidate's SupportTask is stored as its 3 bytes; a side past -Z indexed past toString's names.
+TEST(ReaderFindings, ACheckpointSupportTaskWithAnUnknownSideIsDamage) {
+  aom::planning::CandidateEvaluation candidate;
+  aom::StateWriter out;
+  aom::pipeline::codec::put(out, candidate);
+  for (const auto& [at, value] : {std::pair{0, 6}, {1, 200}, {2, 2}}) {  // approach, support, tip
+    std::string bytes = out.bytes();
+    bytes[std::size_t(at)] = char(value);
+    aom::StateReader in(bytes, "a candidate");
+    aom::planning::CandidateEvaluation read;
+    EXPECT_NE(errorOf([&] { aom::pipeline::codec::get(in, read); }).find("is damaged"), std::string::npos) << at;
+  }
+  const std::string bytes = out.bytes();
+  aom::StateReader in(bytes, "a candidate");
+  aom::planning::CandidateEvaluation read;
+  aom::pipeline::codec::get(in, read);
+  EXPECT_EQ(read.factors.task, candidate.factors.task);
+}
+
+// fuzz_ply_cloud: a face's corner as a float of -8.6e8 was cast to uint32 (UBSan) in the report's readPly.
+TEST(ReaderFindings, AReportPlyFaceIndexThatIsNotAWholeNumberIsRefusedByName) {
+  const fs::path found = kFindings / "ply_cloud_float_index.ply";
+  EXPECT_NE(errorOf([&] { aom::report::readPly(found); }).find("in the PLY data is"), std::string::npos);
+}
+
+// fuzz_ply_cloud: blue without red wrote into colours never allocated (null reference) in the report's readPly.
+TEST(ReaderFindings, AReportPlyWithBlueButNoRedKeepsItsColours) {
+  const aom::report::PlyContent ply = aom::report::readPly(kFindings / "ply_cloud_blue_without_red.ply");
+  ASSERT_EQ(ply.xyz.size(), 2u);
+  ASSERT_EQ(ply.rgb.size(), 2u);
+  EXPECT_EQ(ply.rgb[0][0], 0);  // no red written: 0
+}
+
+TEST(ReaderFindings, AReportPlyAnnouncingMoreRowsThanItHoldsIsRefusedBeforeAllocating) {
+  const fs::path file = written("huge.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 1000000000000\n"
+                                            "property float x\nend_header\n1234");
+  EXPECT_NE(errorOf([&] { aom::report::readPly(file); }).find("announces 1000000000000 vertex rows"), std::string::npos);
+  fs::remove(file);
+}
+
+// Found reading the same files: float colours outside 0-255 were cast to uint8 directly.
+TEST(ReaderFindings, APlyCloudClampsFloatColoursAndSkipsEmptyElements) {
+  std::string bytes = "ply\nformat binary_little_endian 1.0\nelement nothing 1000000000000000000\n"
+                      "element vertex 1\nproperty float x\nproperty float y\nproperty float z\n"
+                      "property float red\nproperty float green\nproperty float blue\nend_header\n";
+  const float values[] = {1, 2, 3, 300.0f, -5.0f, 17.0f};
+  bytes.append(reinterpret_cast<const char*>(values), sizeof values);
+  const fs::path file = written("colours.ply", bytes);
+  const aom::PointCloud cloud = aom::evaluation::readPlyCloud(file.string());
+  ASSERT_EQ(cloud.rgb.size(), 1u);
+  EXPECT_EQ(cloud.rgb[0][0], 255);
+  EXPECT_EQ(cloud.rgb[0][1], 0);
+  EXPECT_EQ(cloud.rgb[0][2], 17);
+  fs::remove(file);
+}
+
+// fuzz_pcd: PCL 1.13's PCDReader dereferences null on an empty file (a PCL bug); the header is checked first.
+TEST(ReaderFindings, AnEmptyOrCutShortPcdIsRefusedByNameBeforePclReadsIt) {
+  const fs::path found = kFindings / "pcd_empty.pcd";
+  ASSERT_EQ(fs::file_size(found), 0u);
+  EXPECT_NE(errorOf([&] { aom::scene::readOrganisedPcd(found.string()); }).find("not a readable PCD file (the header has no DATA line)"),
+            std::string::npos);
+  const fs::path cut = written("cut.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 4\n"
+                                          "HEIGHT 2\nPOINTS 8\nDATA binary\n0123456789");
+  EXPECT_NE(errorOf([&] { aom::scene::readOrganisedPcd(cut.string()); }).find("the file is cut short"), std::string::npos);
+  fs::remove(cut);
+}
+
+}  // namespace

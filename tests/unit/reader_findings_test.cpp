@@ -12,6 +12,7 @@
 #include <aom/state.hpp>
 
 #include "aom/evaluation/metrics.hpp"
+#include "aom/recording/recording.hpp"
 #include "aom/scene/frame_sources.hpp"
 #include "ply_file.hpp"
 #include "state_codec.hpp"
@@ -42,13 +43,17 @@ std::string errorOf(F&& f) {
   return "";
 }
 
-// fuzz_checkpoint: the pipeline state's `stopped` flag was a byte of 63, loaded as a bool (UBSan).
+// fuzz_checkpoint: the pipeline state's "a loop is in progress" flag was a byte of 63, loaded as a
+// bool (UBSan). The reads are Pipeline::restoreCheckpoint's, up to that flag.
 TEST(ReaderFindings, ACheckpointBoolOtherThan0Or1IsDamageNotATruthValue) {
   const std::string found = bytesOf(kFindings / "checkpoint_bool_63.bin").substr(1);  // byte 0: the target's mode
   aom::StateReader in(found, "the pipeline");
-  in.read<int>();
-  Eigen::Matrix4d prior;
-  in.get(prior);
+  Eigen::Matrix4d pose;
+  in.read<int>(), in.get(pose), in.read<bool>(), in.read<bool>(), in.read<std::string>(), in.read<double>();
+  in.get(pose);
+  EXPECT_EQ(in.read<std::uint64_t>(), 0u);  // loops
+  EXPECT_EQ(in.read<std::uint64_t>(), 0u);  // edges
+  in.read<int>(), in.read<int>();
   EXPECT_NE(errorOf([&] { in.read<bool>(); }).find("the saved state of the pipeline is damaged"), std::string::npos);
 
   aom::StateWriter out;
@@ -109,10 +114,30 @@ TEST(ReaderFindings, APlyCloudClampsFloatColoursAndSkipsEmptyElements) {
   const fs::path file = written("colours.ply", bytes);
   const aom::PointCloud cloud = aom::evaluation::readPlyCloud(file.string());
   ASSERT_EQ(cloud.rgb.size(), 1u);
-  EXPECT_EQ(cloud.rgb[0][0], 255);
-  EXPECT_EQ(cloud.rgb[0][1], 0);
-  EXPECT_EQ(cloud.rgb[0][2], 17);
+  EXPECT_EQ(cloud.rgb[0].r, 255);
+  EXPECT_EQ(cloud.rgb[0].g, 0);
+  EXPECT_EQ(cloud.rgb[0].b, 17);
   fs::remove(file);
+}
+
+// fuzz_ply_cloud: `element face -2` read as 2^64 - 2 faces; resizing for them threw std::length_error in readMeshPly.
+TEST(ReaderFindings, ARecordingMeshAnnouncingMoreFacesThanItHoldsIsRefusedByName) {
+  const fs::path found = kFindings / "ply_cloud_huge_mesh_count.ply";
+  EXPECT_NE(errorOf([&] { aom::recording::readMeshPly(found.string()); }).find("ends early: its header announces 8 vertices and"),
+            std::string::npos);
+}
+
+// fuzz_pcd: PCL's PCDReader dereferenced null on a file with an unknown header line ("FIEL# ...")
+// and a second VERSION, which the first header check let through.
+TEST(ReaderFindings, APcdHeaderOutOfTheFormatsOrderIsRefusedByName) {
+  const fs::path found = kFindings / "pcd_two_headers.pcd";
+  EXPECT_NE(errorOf([&] { aom::scene::readOrganisedPcd(found.string()); }).find("is not a PCD header entry"), std::string::npos);
+}
+
+// fuzz_pcd: SIZE 2 for a TYPE F field made PCL's readHeader throw std::out_of_range, which escaped as no aom::Error.
+TEST(ReaderFindings, APcdFloatFieldOfSize2IsRefusedByName) {
+  const fs::path found = kFindings / "pcd_float_of_size_2.pcd";
+  EXPECT_NE(errorOf([&] { aom::scene::readOrganisedPcd(found.string()); }).find("a TYPE F of SIZE 2 (4 or 8)"), std::string::npos);
 }
 
 // fuzz_pcd: PCL 1.13's PCDReader dereferences null on an empty file (a PCL bug); the header is checked first.

@@ -647,6 +647,16 @@ TriangleMesh readMeshPly(const std::string& path) {
   }
   if (vertex_properties != std::vector<std::string>{"x", "y", "z"})
     throw Error("'" + path + "': vertices must have exactly the float properties x y z");
+  // The counts are checked against the bytes after the header before anything is allocated for
+  // them (a count of 10^18 threw std::length_error: found by tests/fuzz/fuzz_ply_cloud). ASCII rows
+  // take at least "0 0 0\n" and "3 0 0 0\n".
+  const std::size_t left = data.size() - (end + 11);
+  const bool binary = format == "binary_little_endian";
+  const std::size_t vertex_bytes = binary ? 12 : 6, face_bytes = binary ? 13 : 8;
+  if (vertices > left / vertex_bytes || faces > (left - vertices * vertex_bytes) / face_bytes)
+    throw Error("'" + path + "' ends early: its header announces " + std::to_string(vertices) + " vertices and " +
+                std::to_string(faces) + " faces, more than its " + std::to_string(left) +
+                " bytes of data hold; it is cut off or damaged");
   TriangleMesh mesh;
   mesh.vertices.resize(vertices);
   mesh.faces.resize(faces);

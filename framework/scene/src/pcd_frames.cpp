@@ -65,6 +65,8 @@ void checkPcdHeader(const std::string& path) {
   std::vector<std::uint64_t> sizes, counts;
   std::uint64_t width = 0, height = 0, points = 0;
   bool has_points = false;
+  int last_entry = -1;
+  std::vector<std::string> types;
   std::string data;
   while (data.empty()) {
     if (at >= bytes.size()) refuse("the header has no DATA line");
@@ -73,6 +75,14 @@ void checkPcdHeader(const std::string& path) {
     at = eol + 1;
     std::string key;
     if (!(line >> key) || key[0] == '#') continue;
+    // The entries in the order the PCD format fixes, each once (VERSION, COUNT, VIEWPOINT and POINTS
+    // optional): PCL's reader crashed on a header with an unknown line and a second VERSION.
+    static const char* const kOrder[] = {"VERSION", "FIELDS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
+    std::size_t position = 0;
+    while (position < std::size(kOrder) && key != kOrder[position]) ++position;
+    if (position == std::size(kOrder)) refuse("the header line '" + key + "' is not a PCD header entry");
+    if (int(position) <= last_entry) refuse("the header entry " + key + " is repeated or out of order");
+    last_entry = int(position);
     std::vector<std::string> words;
     for (std::string word; line >> word;) words.push_back(word);
     const auto number = [&](const std::string& word, std::uint64_t limit) {
@@ -95,6 +105,7 @@ void checkPcdHeader(const std::string& path) {
     } else if (key == "TYPE") {
       for (const auto& w : words)
         if (w != "I" && w != "U" && w != "F") refuse("TYPE '" + w + "' is not I, U or F");
+      types = words;
     } else if (key == "WIDTH" || key == "HEIGHT" || key == "POINTS") {
       if (words.size() != 1) refuse(key + " needs one number");
       const std::uint64_t value = number(words[0], 1u << 28);
@@ -109,8 +120,10 @@ void checkPcdHeader(const std::string& path) {
   if (fields == 0) refuse("no FIELDS");
   if (sizes.size() != fields) refuse("SIZE gives " + std::to_string(sizes.size()) + " sizes for " + std::to_string(fields) + " fields");
   if (!counts.empty() && counts.size() != fields) refuse("COUNT does not give one count a field");
+  if (types.size() != fields) refuse("TYPE gives " + std::to_string(types.size()) + " types for " + std::to_string(fields) + " fields");
   for (std::size_t i = 0; i < fields; ++i) {
     if (sizes[i] != 1 && sizes[i] != 2 && sizes[i] != 4 && sizes[i] != 8) refuse("a SIZE other than 1, 2, 4 or 8");
+    if (types[i] == "F" && sizes[i] != 4 && sizes[i] != 8) refuse("a TYPE F of SIZE " + std::to_string(sizes[i]) + " (4 or 8)");
     if (!counts.empty() && counts[i] == 0) refuse("a COUNT of 0");
     point_bytes += sizes[i] * (counts.empty() ? 1 : counts[i]);
   }
@@ -135,7 +148,14 @@ void checkPcdHeader(const std::string& path) {
 OrganisedCloud readOrganisedPcd(const std::string& path) {
   checkPcdHeader(path);
   pcl::PCLPointCloud2 blob;
-  if (pcl::io::loadPCDFile(path, blob) != 0)
+  int loaded = -1;
+  try {  // PCL 1.13 throws std::out_of_range from readHeader on some headers instead of returning an error
+    loaded = pcl::io::loadPCDFile(path, blob);
+  } catch (const std::exception& e) {
+    throw Error(path + ": not a readable PCD file (PCL: " + e.what() + "); give an organised cloud as PCL's grabbers "
+                "write it (FIELDS x y z rgb(a), WIDTH 640, HEIGHT 480)");
+  }
+  if (loaded != 0)
     throw Error(path + ": not a readable PCD file (PCL's loadPCDFile failed); give an organised cloud as PCL's grabbers "
                 "write it (FIELDS x y z rgb(a), WIDTH 640, HEIGHT 480)");
   if (!hasField(blob, "x") || !hasField(blob, "y") || !hasField(blob, "z"))

@@ -23,11 +23,12 @@ for target in "${targets[@]}"; do
   log="$out/log.txt"
   echo "== $target: ${seconds} s (log: $log)"
   # -timeout 10: an input that takes 10 s is a hang; -rss_limit_mb 2048: libFuzzer's default, said.
+  started=$(date +%s)
   "$build/bin/$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
     -artifact_prefix="$out/" "$out/corpus" "$root/tests/fuzz/corpus/$name" >"$log" 2>&1
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   secs=$(sed -n 's/^Done [0-9]* runs in \([0-9]*\) second.*/\1/p' "$log" | tail -1)
-  [ -n "$secs" ] || secs=$(sed -n 's/^stat::.*total_time.*: *//p' "$log" | tail -1)
+  [ -n "$secs" ] || secs=$(( $(date +%s) - started ))  # stopped by a finding: no "Done" line, the wall time
   crashes=$(find "$out" -maxdepth 1 -type f \( -name 'crash-*' -o -name 'leak-*' -o -name 'timeout-*' -o -name 'oom-*' \) | wc -l)
   [ "$crashes" -eq 0 ] || status=1
   rows+=("$(printf '%-20s %12s %8s %8s' "$target" "${runs:-?}" "${secs:-?}" "$crashes")")

@@ -140,6 +140,12 @@ TEST(ReaderFindings, APcdFloatFieldOfSize2IsRefusedByName) {
   EXPECT_NE(errorOf([&] { aom::scene::readOrganisedPcd(found.string()); }).find("a TYPE F of SIZE 2 (4 or 8)"), std::string::npos);
 }
 
+// fuzz_pcd: a field named '[' (FIELDS x [ z rgb) crashed PCL's PCDReader::read.
+TEST(ReaderFindings, APcdFieldNameThatIsNotANameIsRefusedByName) {
+  const fs::path found = kFindings / "pcd_field_named_bracket.pcd";
+  EXPECT_NE(errorOf([&] { aom::scene::readOrganisedPcd(found.string()); }).find("the field name '[' is not a name"), std::string::npos);
+}
+
 // fuzz_pcd: PCL 1.13's PCDReader dereferences null on an empty file (a PCL bug); the header is checked first.
 TEST(ReaderFindings, AnEmptyOrCutShortPcdIsRefusedByNameBeforePclReadsIt) {
   const fs::path found = kFindings / "pcd_empty.pcd";

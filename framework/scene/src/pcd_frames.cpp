@@ -1,4 +1,6 @@
 // Organised PCD clouds (PCL io) into frames, and the intrinsics their grid gives.
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -99,6 +101,15 @@ void checkPcdHeader(const std::string& path) {
     };
     if (key == "FIELDS") {
       fields = words.size();
+      // Names as PCL writes them (C identifiers, each once): PCL's reader crashed on a field named '['.
+      for (std::size_t i = 0; i < words.size(); ++i) {
+        const std::string& w = words[i];
+        const bool identifier = (std::isalpha(static_cast<unsigned char>(w[0])) || w[0] == '_') &&
+                                std::all_of(w.begin(), w.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
+        if (!identifier) refuse("the field name '" + w + "' is not a name of letters, digits and _");
+        if (std::find(words.begin(), words.begin() + std::ptrdiff_t(i), w) != words.begin() + std::ptrdiff_t(i))
+          refuse("the field '" + w + "' is given twice");
+      }
     } else if (key == "SIZE" || key == "COUNT") {
       auto& list = key == "SIZE" ? sizes : counts;
       for (const auto& w : words) list.push_back(number(w, key == "SIZE" ? 8 : 1u << 20));

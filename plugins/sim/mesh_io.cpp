@@ -334,7 +334,7 @@ PlyType plyType(std::string_view name, const fs::path& path, int line) {
        "'; use char, uchar, short, ushort, int, uint, float or double");
 }
 
-void headerLine(const Tokens& tokens, PlyHeader& header, const fs::path& path, int line) {
+void headerLine(const Tokens& tokens, PlyHeader& header, const fs::path& path, int line, std::size_t file_size) {
   const std::string_view key = tokens[0];
   if (key == "format") {
     const std::string format = tokens.size() > 1 ? std::string(tokens[1]) : "";
@@ -348,6 +348,12 @@ void headerLine(const Tokens& tokens, PlyHeader& header, const fs::path& path, i
     if (tokens.size() < 3) fail(location(path, line) + ": malformed element line; expected 'element NAME COUNT'");
     if (!parseNumber(tokens[2], count) || count < 0 || count != std::floor(count)) {
       fail(location(path, line) + ": element count '" + std::string(tokens[2]) + "' is not a whole number");
+    }
+    // Every row takes at least a byte: a larger count is damage, and converting 1e22 to size_t
+    // would be undefined behaviour (found by tests/fuzz/fuzz_mesh_ply).
+    if (count > double(file_size)) {
+      fail(location(path, line) + ": element count '" + std::string(tokens[2]) + "' is more than the file's " +
+           std::to_string(file_size) + " bytes can hold; the file is damaged");
     }
     header.elements.push_back({std::string(tokens[1]), std::size_t(count), {}});
   } else if (key == "property") {
@@ -387,7 +393,7 @@ PlyHeader readPlyHeader(const std::string& data, const fs::path& path) {
       header.body_line = line + 1;
       return header;
     }
-    headerLine(tokens, header, path, line);
+    headerLine(tokens, header, path, line, data.size());
   }
 }
 

@@ -11,9 +11,11 @@
 #include <aom/errors.hpp>
 #include <aom/state.hpp>
 
+#include "aom/core/config_tree.hpp"
 #include "aom/evaluation/metrics.hpp"
 #include "aom/recording/recording.hpp"
 #include "aom/scene/frame_sources.hpp"
+#include "object_model.hpp"
 #include "ply_file.hpp"
 #include "state_codec.hpp"
 
@@ -140,10 +142,43 @@ TEST(ReaderFindings, APcdFloatFieldOfSize2IsRefusedByName) {
   EXPECT_NE(errorOf([&] { aom::scene::readOrganisedPcd(found.string()); }).find("a TYPE F of SIZE 2 (4 or 8)"), std::string::npos);
 }
 
-// fuzz_pcd: a field named '[' (FIELDS x [ z rgb) crashed PCL's PCDReader::read.
+// fuzz_pcd: FIELDS x [ z rgb, with binary data starting with "FIELDS", crashed PCL's PCDReader::read
+// (PCL reads the data's first line as a header entry: the next test); the name is refused first.
 TEST(ReaderFindings, APcdFieldNameThatIsNotANameIsRefusedByName) {
   const fs::path found = kFindings / "pcd_field_named_bracket.pcd";
   EXPECT_NE(errorOf([&] { aom::scene::readOrganisedPcd(found.string()); }).find("the field name '[' is not a name"), std::string::npos);
+}
+
+// fuzz_pcd: binary data starting with "COLUMNS" was read by PCL as a second header entry, and crashed it.
+TEST(ReaderFindings, APcdWhoseDataStartsLikeAHeaderEntryIsRefusedByName) {
+  const fs::path found = kFindings / "pcd_data_starting_with_columns.pcd";
+  EXPECT_NE(errorOf([&] { aom::scene::readOrganisedPcd(found.string()); }).find("its data starts with 'COLUMNS'"), std::string::npos);
+}
+
+// fuzz_config: `extends:` naming a file whose name is too long for the file system threw
+// std::filesystem::filesystem_error out of the loader instead of a problem.
+TEST(ReaderFindings, AnExtendsNameTooLongForTheFileSystemIsAProblem) {
+  const fs::path file = written("long_extends.yaml", "extends: " + std::string(300, 'a') + ".yaml\n");
+  aom::core::Problems problems;
+  aom::core::loadConfigFile(file.string(), problems);
+  ASSERT_FALSE(problems.empty());
+  EXPECT_NE(problems.items().front().message.find("cannot read '"), std::string::npos);
+  EXPECT_NE(problems.items().front().message.find("File name too long"), std::string::npos);
+  fs::remove(file);
+}
+
+// fuzz_mesh_ply: `element face 13333333333333333333300` was converted to size_t from 1.3e22 (UBSan).
+TEST(ReaderFindings, ASimMeshPlyCountBeyondTheFileIsRefusedByName) {
+  const fs::path found = kFindings / "mesh_ply_count_1e22.ply";
+  const fs::path copy = written("count.ply", bytesOf(found));
+  std::string message;
+  try {
+    aom::sim::loadMeshObject(copy.string());
+  } catch (const aom::ConfigError& e) {
+    message = e.what();
+  }
+  EXPECT_NE(message.find("is more than the file's"), std::string::npos) << message;
+  fs::remove(copy);
 }
 
 // fuzz_pcd: PCL 1.13's PCDReader dereferences null on an empty file (a PCL bug); the header is checked first.

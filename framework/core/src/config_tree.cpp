@@ -131,7 +131,9 @@ bool isInstanceMap(const ConfigNode& node) { return node.isMap() && node.find("p
 
 ConfigNode loadWithExtends(const std::string& path, std::vector<std::string>& chain, Problems& problems,
                            const Location& included_from) {
-  const std::string canonical = fs::weakly_canonical(path).string();
+  std::error_code status;  // a name too long for the file system is a missing file, not an exception (fuzz_config)
+  std::string canonical = fs::weakly_canonical(path, status).string();
+  if (status) canonical = fs::path(path).lexically_normal().string();
   for (const auto& seen : chain)
     if (seen == canonical) {
       problems.add(included_from, "extends", "'" + path + "' is already being read: extends chains form a cycle");
@@ -139,8 +141,10 @@ ConfigNode loadWithExtends(const std::string& path, std::vector<std::string>& ch
     }
   std::ifstream in(path);
   if (!in) {
+    std::error_code missing;
+    const bool exists = fs::exists(path, missing);
     problems.add(included_from, included_from.file.empty() ? "" : "extends",
-                 "cannot read '" + path + "': " + (fs::exists(path) ? "permission denied" : "no such file"));
+                 "cannot read '" + path + "': " + (exists ? "permission denied" : missing ? missing.message() : "no such file"));
     return ConfigNode();
   }
   std::stringstream text;

@@ -141,6 +141,21 @@ void checkPcdHeader(const std::string& path) {
   if (width == 0 || height == 0) refuse("WIDTH and HEIGHT must be given and above 0");
   if (width * height > (1u << 28)) refuse("WIDTH x HEIGHT above 2^28 points");
   if (has_points && points != width * height) refuse("POINTS is not WIDTH x HEIGHT");
+  // PCL's reader goes on reading header entries after DATA: data whose first non-empty line starts
+  // with an entry's name (binary bytes "FIELDS...", "COLUMNS...") was taken as header and crashed it.
+  for (std::size_t next = at; next < bytes.size();) {
+    const std::size_t eol = std::min(bytes.find('\n', next), bytes.size());
+    std::istringstream first(bytes.substr(next, eol - next));
+    std::string token;
+    if (!(first >> token)) {
+      next = eol + 1;
+      continue;
+    }
+    for (const char* entry : {"#", "VERSION", "FIELDS", "COLUMNS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT", "VIEWPOINT",
+                              "POINTS", "DATA"})
+      if (token.rfind(entry, 0) == 0) refuse("its data starts with '" + std::string(entry) + "', which PCL would read as a header entry");
+    break;
+  }
   const std::uint64_t left = bytes.size() - std::min(at, bytes.size());
   if (data == "binary" && left < width * height * point_bytes)
     refuse("its binary data holds " + std::to_string(left) + " bytes, WIDTH x HEIGHT points need " +

@@ -13,6 +13,7 @@
 
 #include "aom/core/config_tree.hpp"
 #include "aom/evaluation/metrics.hpp"
+#include "aom/pipeline/checkpoint.hpp"
 #include "aom/recording/recording.hpp"
 #include "aom/scene/frame_sources.hpp"
 #include "object_model.hpp"
@@ -179,6 +180,37 @@ TEST(ReaderFindings, ASimMeshPlyCountBeyondTheFileIsRefusedByName) {
   }
   EXPECT_NE(message.find("is more than the file's"), std::string::npos) << message;
   fs::remove(copy);
+}
+
+// fuzz_pcd: a first line of a tab only: PCL ends its header there and dereferenced null.
+TEST(ReaderFindings, APcdHeaderLineOfBlanksIsRefusedByName) {
+  const fs::path found = kFindings / "pcd_blank_first_line.pcd";
+  EXPECT_NE(errorOf([&] { aom::scene::readOrganisedPcd(found.string()); }).find("a header line of blanks only"), std::string::npos);
+}
+
+// fuzz_checkpoint: a state.bin naming "\0\0\0\0\0\0\0cs" as an appended file of length -1: the name
+// ends at the NUL for the system, so fs::remove got the run folder itself and threw filesystem_error.
+TEST(ReaderFindings, ACheckpointNamingTheRunFolderAsAnAppendedFileIsRefusedByName) {
+  const fs::path run = fs::temp_directory_path() / "aom_reader_findings_run";
+  fs::remove_all(run);
+  fs::create_directories(run / "checkpoint");
+  std::ofstream(run / "config.yaml") << "seed: 1\n";
+  // The target's input is byte 0 (mode) and the body; the store writes the header and the CRC.
+  const std::string body = bytesOf(kFindings / "checkpoint_state_naming_the_run_folder.bin").substr(1);
+  aom::StateReader in(body, "the found body");
+  ASSERT_EQ(in.read<std::uint64_t>(), 1u);
+  const std::string name = in.read<std::string>();
+  ASSERT_NE(name.find('\0'), std::string::npos);
+  aom::pipeline::CheckpointStore store(run.string());
+  store.writeState("", "", {});
+  store.waitForWrites();
+  // The same name in a state the store wrote itself (header and CRC valid): refused, nothing removed.
+  aom::pipeline::CheckpointStore writer(run.string());
+  writer.writeState("", "", {name});
+  writer.waitForWrites();
+  EXPECT_NE(errorOf([&] { writer.readState(); }).find("names an appended file with a NUL byte in its name"), std::string::npos);
+  EXPECT_TRUE(fs::is_directory(run / "checkpoint"));
+  fs::remove_all(run);
 }
 
 // fuzz_pcd: PCL 1.13's PCDReader dereferences null on an empty file (a PCL bug); the header is checked first.

@@ -269,7 +269,8 @@ void checkHeader(StateReader& in, const std::string& path, std::uint64_t run) {
 /// An appended file named by a checkpoint: a plain name inside the run folder.
 bool insideRunFolder(const std::string& name) {
   const fs::path path(name);
-  if (name.empty() || path.is_absolute()) return false;
+  // A NUL ends the name for the system: "\0csv" would name the run folder itself (fuzz_checkpoint).
+  if (name.empty() || path.is_absolute() || name.find('\0') != std::string::npos) return false;
   for (const auto& part : path)
     if (part == "..") return false;
   return true;
@@ -347,7 +348,9 @@ void CheckpointStore::writeState(std::string pipeline_state, std::string host_st
   for (const std::string& name : appended_files) {
     const fs::path file = fs::path(run_directory_) / name;
     out.put(name);
-    out.put(std::int64_t(fs::exists(file) ? std::int64_t(fs::file_size(file)) : -1));
+    std::error_code error;
+    const bool regular = fs::is_regular_file(file, error);
+    out.put(std::int64_t(regular ? std::int64_t(fs::file_size(file, error)) : -1));
   }
   // The file holds put(pipeline_state), put(host_state): their lengths here,
   // their bytes after, so that megabytes are not copied into one buffer.
@@ -391,19 +394,27 @@ CheckpointStore::Saved CheckpointStore::readState() {
   const auto files = in.read<std::uint64_t>();
   for (std::uint64_t i = 0; i < files; ++i) {
     const std::string name = in.read<std::string>();
+    if (name.find('\0') != std::string::npos)  // said apart: the name itself would cut the message short
+      throw Error("'" + path("state.bin") + "' names an appended file with a NUL byte in its name; start the run again");
     if (!insideRunFolder(name))
       throw Error("'" + path("state.bin") + "' names the file '" + name + "' outside the run folder; start the run again");
-    lengths.emplace_back(fs::path(run_directory_) / name, in.read<std::int64_t>());
+    const fs::path file = fs::path(run_directory_) / name;
+    std::error_code error;
+    if (fs::exists(file, error) && !fs::is_regular_file(file, error))  // a folder (`checkpoint/`) is never appended to
+      throw Error("'" + path("state.bin") + "' names '" + name + "', which is not a file of the run folder; start the run again");
+    lengths.emplace_back(file, in.read<std::int64_t>());
   }
   Saved saved;
   in.get(saved.pipeline_state);
   in.get(saved.host_state);
   in.expectEnd();
   for (const auto& [file, length] : lengths) {
+    std::error_code error;
     if (length < 0)
-      fs::remove(file);
-    else if (fs::exists(file) && std::int64_t(fs::file_size(file)) > length)
-      fs::resize_file(file, std::uintmax_t(length));
+      fs::remove(file, error);
+    else if (fs::exists(file, error) && std::int64_t(fs::file_size(file, error)) > length)
+      fs::resize_file(file, std::uintmax_t(length), error);
+    if (error) throw Error("cannot cut '" + file.string() + "' back to its length at the checkpoint: " + error.message());
   }
   return saved;
 }

@@ -73,10 +73,16 @@ void checkPcdHeader(const std::string& path) {
   while (data.empty()) {
     if (at >= bytes.size()) refuse("the header has no DATA line");
     const std::size_t eol = std::min(bytes.find('\n', at), bytes.size());
-    std::istringstream line(bytes.substr(at, eol - at));
+    const std::string text = bytes.substr(at, eol - at);
+    std::istringstream line(text);
     at = eol + 1;
     std::string key;
-    if (!(line >> key) || key[0] == '#') continue;
+    if (!(line >> key)) {
+      // PCL skips an empty line but ends its header at a line of blanks (and then dereferenced null).
+      if (!text.empty()) refuse("a header line of blanks only, where PCL would end the header");
+      continue;
+    }
+    if (key[0] == '#') continue;
     // The entries in the order the PCD format fixes, each once (VERSION, COUNT, VIEWPOINT and POINTS
     // optional): PCL's reader crashed on a header with an unknown line and a second VERSION.
     static const char* const kOrder[] = {"VERSION", "FIELDS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};

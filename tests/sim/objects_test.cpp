@@ -787,7 +787,8 @@ TEST_F(MeshFiles, PlyAndStlErrorsNameTheFile) {
 
   write("huge.ply", "ply\nformat ascii 1.0\nelement vertex 99999999999\nproperty float x\nend_header\n");
   message = configErrorOf([&] { loadMeshObject((dir_ / "huge.ply").string()); });
-  EXPECT_NE(message.find("announces 99999999999 'vertex' elements"), std::string::npos) << message;
+  EXPECT_NE(message.find("huge.ply:3: element count '99999999999' is more than the file's"), std::string::npos)
+      << message;
 
   write("good.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
   write("good_coacd_0.stl", "\x01\x02garbage");

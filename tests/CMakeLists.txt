@@ -52,7 +52,8 @@ aom_test(aom_integration_tests DEPENDS aom aom_fixtures ${broken_targets} SOURCE
   integration/test_support.cpp
   integration/config_corpus_test.cpp
   integration/registry_test.cpp
-  integration/cli_test.cpp)
+  integration/cli_test.cpp
+  integration/whole_file_test.cpp)
 
 aom_test(aom_conformance_tests DEPENDS aom_fixtures aom_stalling_arm SOURCES
   conformance/conformance_support.cpp

@@ -8,9 +8,11 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
+#include <aom/whole_file.hpp>
 #include <aom/world.hpp>
 
 #include "aom/core/ground_truth_access.hpp"
@@ -189,23 +191,22 @@ nlohmann::json runMetrics(const pipeline::Result& result, const core::TimingTota
 
 /// metrics.json; throws Error naming the file when it cannot be written whole (a full disk).
 void writeMetrics(const std::string& path, const nlohmann::json& metrics) {
-  std::ofstream out(path);
+  std::ostringstream out;
   out << std::setw(2) << metrics << "\n";
-  out.flush();
-  if (!out) throw Error("cannot write '" + path + "': " + std::strerror(errno) + "; free space on the run folder's disk");
+  writeFileWhole(path, {out.str()});
 }
 
 /// obb_model.json: the last loop's OBB in the model frame (model.ply's), which
 /// the report's viewer draws; obb.json keeps it in the table frame.
 void writeModelObb(const std::string& path, const Obb& obb_M) {
-  std::ofstream out(path);
+  std::ostringstream out;
   const Eigen::Matrix4d T = obb_M.T_W_B.matrix();
   out << "{\n  \"frame\": \"model frame (model.ply)\",\n  \"extents_m\": [" << obb_M.extents.x() << ", "
       << obb_M.extents.y() << ", " << obb_M.extents.z() << "],\n  \"T_M_B\": [";
   for (int r = 0; r < 4; ++r)
     out << (r ? ", " : "") << "[" << T(r, 0) << ", " << T(r, 1) << ", " << T(r, 2) << ", " << T(r, 3) << "]";
   out << "]\n}\n";
-  if (!out) throw Error("cannot write '" + path + "'; check that the run folder is writable");
+  writeFileWhole(path, {out.str()});
 }
 
 /// What the watchdog's handler needs to write the run's end (core::Watchdog).

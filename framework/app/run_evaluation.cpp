@@ -12,6 +12,7 @@
 
 #include <aom/errors.hpp>
 #include <aom/world.hpp>
+#include <aom/whole_file.hpp>
 
 #include "aom/core/config.hpp"
 #include "aom/core/ground_truth_access.hpp"
@@ -33,11 +34,11 @@ double median(std::vector<double> values) {
 /// model_truth_distance.ply: each model.ply point's distance to the true
 /// surface, in model.ply's order (the report colours the viewer's points by it).
 void writePointDistances(const fs::path& path, const std::vector<float>& distance_mm) {
-  std::ofstream out(path, std::ios::binary);
+  std::ostringstream out;
   out << "ply\nformat binary_little_endian 1.0\ncomment aom: distance of each model.ply point to the true surface\n"
       << "element vertex " << distance_mm.size() << "\nproperty float distance_mm\nend_header\n";
   out.write(reinterpret_cast<const char*>(distance_mm.data()), std::streamsize(distance_mm.size() * sizeof(float)));
-  if (!out) throw Error("cannot write '" + path.string() + "'; check that the run folder is writable");
+  writeFileWhole(path.string(), {out.str()});
 }
 
 }  // namespace
@@ -144,7 +145,9 @@ int evalCommand(const std::string& run_folder) {
   nlohmann::json metrics;
   if (std::ifstream in(folder / "metrics.json"); in) in >> metrics;
   metrics.update(figures);
-  std::ofstream(folder / "metrics.json") << std::setw(2) << metrics << "\n";
+  std::ostringstream text;
+  text << std::setw(2) << metrics << "\n";
+  writeFileWhole((folder / "metrics.json").string(), {text.str()});
   fs::remove_all(scratch);
   for (const char* key : {"accuracy_mm", "accuracy_p95_mm", "completeness_3mm", "fscore_3mm", "chamfer_mm",
                           "frame_rotation_deg_median", "frame_translation_mm_median"})

@@ -162,6 +162,9 @@ InitialGuess OpenCvMatcher::estimateAt(int stage, const RgbdFrame& previous, con
   if (!isRigid(fit.T_previous_current, 1e-6)) return fallback(guess, "the rigid fit is not finite or not a rotation");
   guess.T_previous_current = fit.T_previous_current;
   guess.fallback = false;
+  log().debug("guess from " + std::to_string(guess.inliers) + " inliers: turn " +
+              std::to_string(Eigen::AngleAxisd(fit.T_previous_current.linear()).angle() * 180.0 / M_PI) +
+              " deg, shift " + std::to_string(fit.T_previous_current.translation().norm() * 1e3) + " mm");
   guess.inlier_pairs = inlierPairs(pairs, fit.inliers);
   return guess;
 }

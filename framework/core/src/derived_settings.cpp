@@ -5,6 +5,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <aom/whole_file.hpp>
+
 namespace aom::core {
 
 void DerivedSettings::report(std::string_view source, std::string_view key, std::string_view value,
@@ -40,16 +42,11 @@ void DerivedSettings::write() const {
     out << YAML::EndMap;
   }
   out << YAML::EndMap;
-  const std::string temporary = file_ + ".tmp";
-  {
-    std::ofstream file(temporary, std::ios::trunc);
-    file << out.c_str() << "\n";
-    if (!file) {
-      log_.warn("cannot write " + temporary + "; the derived settings stay in the log only");
-      return;
-    }
+  try {
+    writeFileWhole(file_, {out.c_str(), "\n"});
+  } catch (const Error& error) {
+    log_.warn(std::string(error.what()) + "; the derived settings stay in the log only");
   }
-  std::rename(temporary.c_str(), file_.c_str());
 }
 
 }  // namespace aom::core

@@ -14,6 +14,7 @@
 #include <iterator>
 
 #include <aom/errors.hpp>
+#include <aom/whole_file.hpp>
 
 #include "state_codec.hpp"
 
@@ -184,46 +185,17 @@ void get(StateReader& in, LoopRecord& r) {
 namespace {
 namespace fs = std::filesystem;
 
-Error writeError(const std::string& path, int error) {
-  return Error("cannot write the checkpoint file '" + path + "': " + std::strerror(error) +
-               (error == ENOSPC ? "; free space on the run folder's disk, then resume the run" : ""));
-}
-
 /// Writes `pieces` one after the other into `path`, then the CRC-32 of all of
 /// them, so that a file cut short or overwritten is refused, never resumed from.
-/// Atomic: written to PATH.partial and renamed, so a kill leaves the old file or the new one.
+/// Whole or not at all (writeFileWhole): a kill leaves the old file or the new one.
 void writeFile(const std::string& path, std::initializer_list<const std::string*> pieces) {
-  const std::string temporary = path + ".partial";
-  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw writeError(temporary, errno);
-  const auto put = [&](const char* data, std::size_t size) {
-    while (size > 0) {
-      const ssize_t written = ::write(fd, data, size);
-      if (written < 0 && errno == EINTR) continue;
-      if (written <= 0) {
-        const int error = written < 0 ? errno : EIO;
-        ::close(fd);
-        ::unlink(temporary.c_str());  // no half file left behind on a full disk
-        throw writeError(temporary, error);
-      }
-      data += written, size -= std::size_t(written);
-    }
-  };
   uLong crc = crc32_z(0L, Z_NULL, 0);
-  for (const std::string* bytes : pieces) {
-    crc = crc32_z(crc, reinterpret_cast<const Bytef*>(bytes->data()), bytes->size());
-    put(bytes->data(), bytes->size());
-  }
+  for (const std::string* bytes : pieces) crc = crc32_z(crc, reinterpret_cast<const Bytef*>(bytes->data()), bytes->size());
   const char trailer[4] = {char(crc & 0xff), char((crc >> 8) & 0xff), char((crc >> 16) & 0xff), char((crc >> 24) & 0xff)};
-  put(trailer, sizeof trailer);
-  if (::close(fd) != 0) {
-    const int error = errno;
-    ::unlink(temporary.c_str());
-    throw writeError(temporary, error);
-  }
-  std::error_code error;
-  fs::rename(temporary, path, error);
-  if (error) throw Error("cannot rename the checkpoint file '" + temporary + "' to '" + path + "': " + error.message());
+  std::vector<std::string_view> all;
+  for (const std::string* bytes : pieces) all.emplace_back(*bytes);
+  all.emplace_back(trailer, sizeof trailer);
+  writeFileWhole(path, all, "the checkpoint file", "then resume the run");
 }
 
 /// The file's bytes without its checksum; throws Error naming the file when

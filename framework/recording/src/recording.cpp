@@ -20,6 +20,7 @@
 
 #include <aom/errors.hpp>
 #include <aom/state.hpp>
+#include <aom/whole_file.hpp>
 
 namespace aom::recording {
 namespace fs = std::filesystem;
@@ -115,13 +116,7 @@ void writeCameraFile(const std::string& path, const CameraFile& camera) {
       << ", " << number(q.w(), 6) << "\n";
   const fs::path target(path);
   if (target.has_parent_path()) fs::create_directories(target.parent_path());
-  const std::string temporary = path + ".tmp";
-  {
-    std::ofstream file(temporary, std::ios::trunc);
-    if (!file) throw Error("cannot write '" + temporary + "'; check that the folder is writable");
-    file << out.str();
-  }
-  fs::rename(temporary, path);
+  writeFileWhole(path, {out.str()});
 }
 
 CameraFile readCameraFile(const std::string& path) {
@@ -231,15 +226,17 @@ void writeRgbPng(const std::string& path, const RgbdFrame& frame) {
   const Intrinsics& K = frame.intrinsics;
   cv::Mat rgb(K.height, K.width, CV_8UC3, const_cast<std::uint8_t*>(frame.rgb.data())), bgr;
   cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-  if (!cv::imwrite(path, bgr, {cv::IMWRITE_PNG_COMPRESSION, 1}))
-    throw Error("cannot write '" + path + "'; check that the folder is writable and the disk not full");
+  std::vector<uchar> png;
+  if (!cv::imencode(".png", bgr, png, {cv::IMWRITE_PNG_COMPRESSION, 1})) throw Error("cannot encode '" + path + "' as PNG");
+  writeFileWhole(path, {{reinterpret_cast<const char*>(png.data()), png.size()}});
 }
 
 void writeDepthPng(const std::string& path, const RgbdFrame& frame, double factor, std::size_t* out_of_range) {
   std::vector<std::uint16_t> values = encodeDepth(frame.depth, factor, out_of_range);
   cv::Mat depth(frame.intrinsics.height, frame.intrinsics.width, CV_16UC1, values.data());
-  if (!cv::imwrite(path, depth, {cv::IMWRITE_PNG_COMPRESSION, 1}))
-    throw Error("cannot write '" + path + "'; check that the folder is writable and the disk not full");
+  std::vector<uchar> png;
+  if (!cv::imencode(".png", depth, png, {cv::IMWRITE_PNG_COMPRESSION, 1})) throw Error("cannot encode '" + path + "' as PNG");
+  writeFileWhole(path, {{reinterpret_cast<const char*>(png.data()), png.size()}});
 }
 
 namespace {
@@ -598,8 +595,7 @@ std::vector<RecordedEstimate> readEstimates(const std::string& path) {
 // ------------------------------------------------------------ meshes
 
 void writeMeshPly(const std::string& path, const TriangleMesh& mesh) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw Error("cannot write '" + path + "'");
+  std::ostringstream out;
   out << "ply\nformat binary_little_endian 1.0\ncomment aom: true object mesh, object frame O\nelement vertex "
       << mesh.vertices.size() << "\nproperty float x\nproperty float y\nproperty float z\nelement face "
       << mesh.faces.size() << "\nproperty list uchar int vertex_indices\nend_header\n";
@@ -609,7 +605,7 @@ void writeMeshPly(const std::string& path, const TriangleMesh& mesh) {
     out.write(reinterpret_cast<const char*>(&three), 1);
     out.write(reinterpret_cast<const char*>(f.data()), 3 * sizeof(std::int32_t));
   }
-  if (!out) throw Error("writing '" + path + "' failed; is the disk full?");
+  writeFileWhole(path, {out.str()});
 }
 
 TriangleMesh readMeshPly(const std::string& path) {
@@ -716,8 +712,9 @@ Writer::Writer(std::string folder, std::string camera_source)
 void Writer::append(const char* file, const std::string& line) const {
   const fs::path path = fs::path(folder_) / file;
   std::ofstream out(path, std::ios::app);
-  if (!out) throw Error("cannot write '" + path.string() + "'; check that the run folder is writable");
   out << line << '\n';
+  out.flush();
+  if (!out) throw Error("cannot append to '" + path.string() + "': " + std::strerror(errno) + "; free space on the disk that holds it, or make its folder writable");
 }
 
 void Writer::addFrame(const RgbdFrame& frame, const Pose3* T_W_O) {

@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <aom/errors.hpp>
+#include <aom/whole_file.hpp>
 
 #include "aom/report/report.hpp"
 
@@ -79,7 +80,9 @@ void writeModelViews(const std::string& folder, const PointCloud& model, const O
     cv::putText(image, std::string("view from ") + axes.name, {8, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
                 cv::Scalar(40, 40, 40), 1, cv::LINE_AA);
     const std::string path = (std::filesystem::path(folder) / ("model_view_" + std::string(axes.name) + ".png")).string();
-    if (!cv::imwrite(path, image)) throw Error("cannot write '" + path + "'; check that the folder is writable");
+    std::vector<uchar> png;
+    if (!cv::imencode(".png", image, png)) throw Error("cannot encode '" + path + "' as PNG");
+    writeFileWhole(path, {{reinterpret_cast<const char*>(png.data()), png.size()}});
   }
 }
 

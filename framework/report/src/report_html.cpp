@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <aom/errors.hpp>
+#include <aom/whole_file.hpp>
 
 #include "aom/report/report.hpp"
 #include "html.hpp"
@@ -125,8 +126,7 @@ std::string runReportHtml(const std::string& run_folder) {
 void writeReportHtml(const std::string& run_folder) {
   const std::string page = runReportHtml(run_folder);
   const fs::path path = fs::path(run_folder) / "report.html";
-  std::ofstream out(path, std::ios::binary);
-  if (!out || !(out << page)) throw Error("cannot write '" + path.string() + "'; check that the run folder is writable");
+  writeFileWhole(path.string(), {page});
 }
 
 }  // namespace aom::report

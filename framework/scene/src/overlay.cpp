@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <aom/errors.hpp>
+#include <aom/whole_file.hpp>
 
 namespace aom::scene {
 namespace {
@@ -80,7 +81,9 @@ std::vector<std::string> wrapped(const std::vector<std::string>& lines, int widt
 void writeMaskPng(const std::string& path, const ImageMask& mask) {
   cv::Mat image = cv::Mat::zeros(mask.height, mask.width, CV_8U);
   for (std::size_t i = 0; i < mask.data.size(); ++i) image.data[i] = mask.data[i] ? 255 : 0;
-  if (!cv::imwrite(path, image)) throw Error("cannot write '" + path + "'; check that the folder is writable");
+  std::vector<uchar> png;
+  if (!cv::imencode(".png", image, png)) throw Error("cannot encode '" + path + "' as PNG");
+  writeFileWhole(path, {{reinterpret_cast<const char*>(png.data()), png.size()}});
 }
 
 void writeOverlayPng(const std::string& path, const RgbdFrame& frame, const OverlayContent& content) {
@@ -104,7 +107,9 @@ void writeOverlayPng(const std::string& path, const RgbdFrame& frame, const Over
                 cv::Scalar(235, 235, 235), 1, cv::LINE_8);
   const std::filesystem::path target(path);
   if (target.has_parent_path()) std::filesystem::create_directories(target.parent_path());
-  if (!cv::imwrite(path, canvas)) throw Error("cannot write '" + path + "'; check that the folder is writable");
+  std::vector<uchar> png;
+  if (!cv::imencode(".png", canvas, png)) throw Error("cannot encode '" + path + "' as PNG");
+  writeFileWhole(path, {{reinterpret_cast<const char*>(png.data()), png.size()}});
 }
 
 }  // namespace aom::scene

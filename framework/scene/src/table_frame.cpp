@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include <aom/errors.hpp>
+#include <aom/whole_file.hpp>
 
 namespace aom::scene {
 namespace {
@@ -112,9 +113,7 @@ void writeTableYaml(const std::string& path, const TableReport& r) {
         << "  agrees: " << (r.check->agrees ? "true" : "false") << "\n  message: \"" << r.check->message << "\"\n";
   const std::filesystem::path target(path);
   if (target.has_parent_path()) std::filesystem::create_directories(target.parent_path());
-  std::ofstream file(path, std::ios::trunc);
-  if (!file) throw Error("cannot write '" + path + "'; check that the folder is writable");
-  file << out.str();
+  writeFileWhole(path, {out.str()});
 }
 
 }  // namespace aom::scene

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include <aom/errors.hpp>
+#include <aom/whole_file.hpp>
 
 namespace aom::sweep {
 namespace fs = std::filesystem;
@@ -92,18 +93,7 @@ fs::path defaultOutputFolder(const SweepPlan& plan) { return fs::path("runs") / 
 
 fs::path cellFolder(const fs::path& out, const Cell& cell) { return out / "cells" / cell.id; }
 
-void writeFileAtomically(const fs::path& path, const std::string& text) {
-  const fs::path temporary = path.string() + ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::trunc);
-    out << text;
-    out.flush();
-    if (!out) throw Error("cannot write " + temporary.string() + ": check the free space and permissions");
-  }
-  std::error_code error;
-  fs::rename(temporary, path, error);
-  if (error) throw Error("cannot rename " + temporary.string() + " to " + path.string() + ": " + error.message());
-}
+void writeFileAtomically(const fs::path& path, const std::string& text) { writeFileWhole(path.string(), {text}); }
 
 void writePlan(const fs::path& out, const SweepPlan& plan) {
   json j{{"format", kPlanFormat},

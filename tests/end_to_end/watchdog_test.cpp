@@ -55,6 +55,20 @@ TEST(Watchdog, AStalledArmCallStopsTheRunByNameAndTheRunResumes) {
   EXPECT_FALSE(fs::exists(run / "checkpoint"));
 }
 
+TEST(Watchdog, AnInstanceThatStallsWhileConfiguredStopsTheRunByName) {
+  TempFolder folder("watchdog_configure");
+  const auto started = std::chrono::steady_clock::now();
+  const CommandResult stalled = runAom("run tests/end_to_end/configs/stalling_arm.yaml --set arm.stall_in_configure=true "
+                                       "--out " + (folder.path() / "run").string());
+  const double took_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  ASSERT_EQ(stalled.exit_code, 3) << stalled.err;
+  EXPECT_LT(took_s, 60.0) << "the stalled configure gives up by itself after 300 s; the watchdog had 5 s";
+  EXPECT_NE(stalled.err.find("stopped while the instances were configured: arm 'arm' (plugin stalling_arm) call "
+                             "configure did not return within 5 s (pipeline.plugin_timeout_s.arm)"),
+            std::string::npos)
+      << stalled.err;
+}
+
 TEST(Watchdog, TheLimitsAreCheckedAsSettingsAre) {
   const CommandResult negative =
       runAom("validate tests/end_to_end/configs/stalling_arm.yaml --set pipeline.plugin_timeout_s.arm=-1");

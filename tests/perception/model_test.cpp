@@ -390,4 +390,22 @@ TEST(InterLoopLevelling, PutsASupportFaceThatStandsOffTheTableBackOnIt) {
   EXPECT_LT(test::rotationErrorDeg(levelled, truth), 1e-6);
 }
 
+TEST(PlanarMotion, ATiltedPoseBecomesTheTurnAboutTheNormalWithThePivotsShiftAlongTheTable) {
+  const Eigen::Vector3d pivot(0.1, -0.05, 0.04);
+  Pose3 planar = Pose3::Identity();  // 30 deg about the table normal through the pivot, then 2 cm along x
+  planar.linear() = Eigen::AngleAxisd(30.0 * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  planar.translation() = pivot - planar.linear() * pivot + Eigen::Vector3d(0.02, 0.0, 0.0);
+  // Registration's version: tilted 2 deg about a horizontal axis through the pivot and lifted 3 mm.
+  Pose3 tilt = Pose3::Identity();
+  tilt.linear() = Eigen::AngleAxisd(2.0 * M_PI / 180.0, Eigen::Vector3d(1, 1, 0).normalized()).toRotationMatrix();
+  tilt.translation() = planar * pivot - tilt.linear() * (planar * pivot) + Eigen::Vector3d(0, 0, 0.003);
+  const Pose3 projected = perception::planarMotion(tilt * planar, pivot);
+  // The yaw of a tilted rotation differs from the untilted one in second order of the tilt (~0.02 deg at 2 deg).
+  EXPECT_LT(test::rotationErrorDeg(projected, planar), 0.05);
+  EXPECT_LT((projected * pivot - planar * pivot).norm(), 1e-9) << "the pivot lands where the pose put it, at its height";
+  EXPECT_NEAR(projected.linear()(2, 2), 1.0, 1e-12);
+  const Pose3 again = perception::planarMotion(projected, pivot);
+  EXPECT_LT((again.matrix() - projected.matrix()).norm(), 1e-12) << "a planar motion is its own projection";
+}
+
 }  // namespace

@@ -76,6 +76,12 @@ InstanceSet::InstanceSet(const ResolvedConfig& config, const PluginRegistry& reg
                          std::string run_directory)
     : derived_(log, run_directory.empty() ? std::string() : run_directory + "/derived.yaml") {
   watchdog_.setLimits(pluginTimeouts(config.pipeline));
+  // A device that never answers while it is configured (a camera that does
+  // not connect) stops here too; the run, once it starts, hands its own handler.
+  watchdog_.arm([&log](const CallOverrun& overrun) {
+    log.error("stopped while the instances were configured: " + overrun.describe() +
+              "; nothing was run: check the device, or raise the limit");
+  });
   // Instances arrive in dependency order: anything an instance refers to is
   // already configured when its own configure() runs.
   for (const auto& instance : config.instances) {

@@ -74,6 +74,10 @@ const ParamSchema& pipelineSchema() {
            "... and may put at most this share of the model where the camera sees through (a model point more "
            "than 1 cm in front of the measured depth)")
         .range(0.0, 1.0);
+    s.flag("planar_motion", true,
+           "a push slides the object on the face it stands on: after the loop optimiser each frame's pose in its "
+           "loop is projected onto a turn about the table normal and a shift along the table (depth noise on a "
+           "small object otherwise tilts frames by a degree or two); a push that tips the object is caught before");
     s.integer("non_neighbour_stride", 3, "", "every n-th frame also gets an edge to the frame two ahead").range(1, 100);
     // Model.
     s.real("model_voxel", 0.002, "m", "voxel of the fused model (model.ply)").range(0.0005, 0.05);

@@ -38,7 +38,11 @@ double Watchdog::limit(const std::string& kind) const {
 }
 
 void Watchdog::arm(Handler handler) {
-  if (thread_.joinable()) return;
+  if (thread_.joinable()) {  // armed already (while the instances were configured): the run's own handler now
+    const std::lock_guard<std::mutex> lock(mutex_);
+    handler_ = std::move(handler);
+    return;
+  }
   handler_ = std::move(handler);
   run_thread_ = std::this_thread::get_id();
   calls_.reserve(64);
@@ -106,8 +110,13 @@ void Watchdog::watch() {
 void Watchdog::stop(const Call& call) {
   CallOverrun overrun{*call.caller.instance, *call.caller.plugin, *call.caller.kind, call.operation,
                       limit(*call.caller.kind), call.thread == run_thread_};
+  Handler handler;
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    handler = handler_;
+  }
   try {
-    if (handler_) handler_(overrun);
+    if (handler) handler(overrun);
   } catch (const std::exception& e) {
     std::cerr << "aom: while stopping after a plugin call overran: " << e.what() << "\n";
   }

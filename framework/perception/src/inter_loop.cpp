@@ -160,4 +160,15 @@ Pose3 levelledOnTable(const Pose3& T_M_L, double height_above_table) {
   return (down * T_M_L.inverse()).inverse();
 }
 
+Pose3 planarMotion(const Pose3& T, const Eigen::Vector3d& pivot) {
+  const Eigen::Matrix3d& R = T.linear();
+  const double yaw = std::atan2(R(1, 0) - R(0, 1), R(0, 0) + R(1, 1));
+  Pose3 planar = Pose3::Identity();
+  planar.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  Eigen::Vector3d moved = T * pivot;
+  moved.z() = pivot.z();
+  planar.translation() = moved - planar.linear() * pivot;
+  return planar;
+}
+
 }  // namespace aom::perception

@@ -430,6 +430,14 @@ class Pipeline::Impl {
 
   // ------------------------------------------------------------ loop closure
 
+  static Eigen::Vector3d meanPoint(const PointCloud& cloud) {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    std::size_t n = 0;
+    for (const auto& p : cloud.xyz)
+      if (p.allFinite()) sum += p.cast<double>(), ++n;
+    return n == 0 ? sum : Eigen::Vector3d(sum / double(n));
+  }
+
   void closeLoop(LoopRecord& record) {
     std::vector<PointCloud> clouds;
     for (const auto& f : record.frames) clouds.push_back(f.object_W);
@@ -449,6 +457,8 @@ class Pipeline::Impl {
     for (int i = 0; i + 2 < n; i += s_.non_neighbour_stride) addEdge(i, i + 2);
     record.solution = p_.loop_optimizer->optimize(clouds, graph);
     for (std::size_t i = 0; i < record.frames.size(); ++i) record.frames[i].T_L = record.solution.poses[i];
+    if (s_.planar_motion)
+      for (auto& f : record.frames) f.T_L = perception::planarMotion(f.T_L, meanPoint(f.object_W));
     if (closed) closureErrors(record, graph);
     log_.info("loop " + std::to_string(record.loop + 1) + " closed: " + std::to_string(n) + " frames, " +
               std::to_string(record.pushes) + " pushes, turned " + fixed(std::abs(record.turned_deg), 1) +

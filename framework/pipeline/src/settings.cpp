@@ -17,6 +17,7 @@ Settings settingsFrom(const Params& p) {
   s.tip_max_height_change = p.real("tip_max_height_change");
   s.stance_min_fitness = p.real("stance_min_fitness");
   s.stance_max_conflict = p.real("stance_max_conflict");
+  s.planar_motion = p.flag("planar_motion");
   s.non_neighbour_stride = int(p.integer("non_neighbour_stride"));
   s.model_voxel = p.real("model_voxel");
   s.model_smoothing_radius = p.real("model_smoothing_radius");

@@ -68,7 +68,7 @@ class Plugin {
   void configure(const Params& params, Context& context) {
     if (context_ != nullptr) throw Error(context.instanceId() + ": configure() called twice");
     context_ = &context;
-    onConfigure(params, context);
+    watched("configure", [&] { onConfigure(params, context); });
   }
   bool configured() const { return context_ != nullptr; }
 
@@ -80,14 +80,18 @@ class Plugin {
   /// depend only on their inputs and parameters save nothing.
   std::string saveState() const {
     StateWriter out;
-    saveKindState(out);
-    onSaveState(out);
+    watched("save_state", [&] {
+      saveKindState(out);
+      onSaveState(out);
+    });
     return out.take();
   }
   void restoreState(const std::string& bytes) {
     StateReader in(bytes, "instance '" + id() + "'");
-    restoreKindState(in);
-    onRestoreState(in);
+    watched("restore_state", [&] {
+      restoreKindState(in);
+      onRestoreState(in);
+    });
     in.expectEnd();
   }
 
@@ -116,6 +120,22 @@ class Plugin {
   virtual void saveKindState(StateWriter& out) const { (void)out; }
   virtual void restoreKindState(StateReader& in) { (void)in; }
   const std::string& id() const { return context().instanceId(); }
+
+  /// Runs `body` under the watchdog (Context::callStarted) without recording
+  /// its duration: the calls around the pipeline's steps (configure, state).
+  template <class Body>
+  void watched(const char* operation, Body&& body) const {
+    struct Watch {
+      Context& context;
+      Watch(Context& c, const char* op) : context(c) { context.callStarted(op); }
+      ~Watch() { context.callEnded(); }
+    } watch{context(), operation};
+    try {
+      body();
+    } catch (...) {
+      detail::rethrowAsCallersCopy();
+    }
+  }
 
   /// Runs `body`, records its duration under `operation` and returns its result.
   /// The kinds' public methods use it so that every plugin is timed alike,

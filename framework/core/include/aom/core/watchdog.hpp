@@ -44,7 +44,8 @@ class Watchdog {
   /// Seconds a call of each kind may take; a kind not listed, or 0, is not watched.
   void setLimits(std::map<std::string, double> seconds_by_kind);
   double limit(const std::string& kind) const;
-  /// Starts watching; the calling thread is the run's thread. Until then calls cost nothing.
+  /// Starts watching; the calling thread is the run's thread. Until then calls
+  /// cost nothing. Armed already: `handler` replaces the handler.
   void arm(Handler handler);
 
   struct Caller {

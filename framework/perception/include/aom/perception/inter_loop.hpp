@@ -42,4 +42,11 @@ double supportHeightAboveTable(const PointCloud& model, const Pose3& T_M_L, doub
 /// free and stopped 6-7 mm off; the table fixes it.
 Pose3 levelledOnTable(const Pose3& T_M_L, double height_above_table);
 
+/// The motion nearest `T` (a motion in table coordinates, z = the table
+/// normal) that keeps an object on the face it stands on: a turn about the
+/// table normal and a shift along the table. The turn is T's about the normal
+/// (the rotation about z nearest T's in Frobenius norm); `pivot` (the object's
+/// centroid) lands where T puts it along the table and keeps its height.
+Pose3 planarMotion(const Pose3& T, const Eigen::Vector3d& pivot);
+
 }  // namespace aom::perception

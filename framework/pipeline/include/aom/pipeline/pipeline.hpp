@@ -45,6 +45,7 @@ struct Settings {
   double tip_max_height_change = 0.004;
   double stance_min_fitness = 0.4;
   double stance_max_conflict = 0.25;
+  bool planar_motion = true;
   int non_neighbour_stride = 3;
   double model_voxel = 0.002;
   double model_smoothing_radius = 0.006;

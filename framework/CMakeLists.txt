@@ -27,11 +27,6 @@ target_compile_definitions(aom_framework
 target_link_libraries(aom_framework PUBLIC aom::sdk yaml-cpp spdlog::spdlog ${CMAKE_DL_LIBS})
 set_target_properties(aom_framework PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-# aom_parallel: header-only parallelFor for the framework modules.
-find_package(Threads REQUIRED)
-add_library(aom_parallel INTERFACE)
-target_include_directories(aom_parallel INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/parallel/include)
-target_link_libraries(aom_parallel INTERFACE Threads::Threads)
 
 add_subdirectory(perception)
 add_subdirectory(planning)

@@ -1,6 +1,7 @@
 # The plugin SDK: headers only (standard library + Eigen), a CMake package
 # (find_package(aom)) and the aom_add_plugin() function.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)  # aom/parallel.hpp
 
 add_library(aom_sdk INTERFACE)
 add_library(aom::sdk ALIAS aom_sdk)
@@ -8,7 +9,7 @@ set_target_properties(aom_sdk PROPERTIES EXPORT_NAME sdk)
 target_include_directories(aom_sdk INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(aom_sdk INTERFACE Eigen3::Eigen)
+target_link_libraries(aom_sdk INTERFACE Eigen3::Eigen Threads::Threads)
 target_compile_features(aom_sdk INTERFACE cxx_std_17)
 
 include(CMakePackageConfigHelpers)

@@ -46,7 +46,6 @@ aom_test(aom_unit_tests SOURCES
   unit/sdk_types_test.cpp
   unit/parallel_test.cpp
   unit/watchdog_test.cpp)
-target_link_libraries(aom_unit_tests PRIVATE aom_parallel)
 
 aom_test(aom_integration_tests DEPENDS aom aom_fixtures ${broken_targets} SOURCES
   integration/test_support.cpp

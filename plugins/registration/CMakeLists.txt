@@ -13,7 +13,7 @@ set_target_properties(aom_registration_core PROPERTIES POSITION_INDEPENDENT_CODE
 
 aom_add_plugin(aom_registration
   SOURCES icp_color_point_to_plane.cpp colored_icp.cpp pcl_adapters.cpp $<TARGET_OBJECTS:aom_registration_core>
-  LINK_LIBRARIES ${PCL_LIBRARIES} aom_parallel)
+  LINK_LIBRARIES ${PCL_LIBRARIES})
 target_include_directories(aom_registration SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(aom_registration PRIVATE ${PCL_DEFINITIONS})
 # GCC 12 reports Eigen's unaligned 4-float loads of 3-vectors inside PCL's SVD

@@ -1,5 +1,5 @@
 #pragma once
-// parallelFor: the framework's one way to spread independent per-index work
+// parallelFor: the one way the framework and the plugins spread independent per-index work
 // over the machine's cores. Results stay deterministic as long as `body(i)`
 // only writes to the i-th slot of its outputs: the split never changes what
 // is computed, only who computes it.

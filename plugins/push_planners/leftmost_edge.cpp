@@ -41,6 +41,7 @@
 
 #include <aom/arm.hpp>
 #include <aom/push_planner.hpp>
+#include <aom/random.hpp>
 
 #include "push_scale.hpp"
 #include "round_footprint.hpp"
@@ -58,17 +59,6 @@ double quantile(std::vector<double> values, double q) {
   return values[k];
 }
 
-/// Deterministic draws for RANSAC (splitmix64): same seed, same samples on every platform.
-struct SplitMix {
-  std::uint64_t state;
-  std::uint64_t next() {
-    std::uint64_t z = (state += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  }
-  std::size_t below(std::size_t n) { return std::size_t(next() % n); }
-};
 
 /// What one call sees of the object: finite points, their image columns, extent and height.
 struct ObjectView {
@@ -622,7 +612,7 @@ class LeftmostEdge final : public PushPlanner {
   /// Line on the table (footprint) with the most band points within fit_tolerance;
   /// with cloud normals a point also needs a normal within 30 deg of the line's.
   std::vector<std::size_t> ransacLine(const ObjectView& view, const std::vector<std::size_t>& band) const {
-    SplitMix random{context().seed()};  // reseeded per fit: the result does not depend on earlier calls
+    SplitMix64 random{context().seed()};  // reseeded per fit: the result does not depend on earlier calls
     std::vector<std::size_t> best, current;
     for (int it = 0; it < iterations_; ++it) {
       const Eigen::Vector2d a = view.points[band[random.below(band.size())]].head<2>();

@@ -8,6 +8,8 @@
 #include <random>
 #include <vector>
 
+#include <aom/random.hpp>
+
 namespace aom::sim {
 
 struct KinectNoise {
@@ -61,7 +63,7 @@ class FastNormal {
  public:
   explicit FastNormal(std::uint64_t seed = 0) { reseed(seed); }
   void reseed(std::uint64_t seed) {
-    state_ = seed;
+    stream_.state = seed;
     std::mt19937_64 rng(seed);
     std::normal_distribution<float> normal(0.0f, 1.0f);
     table_.resize(std::size_t(1) << kBits);
@@ -71,18 +73,13 @@ class FastNormal {
   /// Uniform in [0, 1).
   double uniform() { return double(next() >> 11) * 0x1.0p-53; }
   /// Where the stream stands (the table is a function of the seed): for resume.
-  std::uint64_t position() const { return state_; }
-  void seek(std::uint64_t position) { state_ = position; }
+  std::uint64_t position() const { return stream_.state; }
+  void seek(std::uint64_t position) { stream_.state = position; }
 
  private:
   static constexpr int kBits = 16;  // 256 KB: stays in cache (a 4 MB table cost 40 ms a frame in misses)
-  std::uint64_t next() {
-    std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ull);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    return z ^ (z >> 31);
-  }
-  std::uint64_t state_ = 0;
+  std::uint64_t next() { return stream_.next(); }
+  SplitMix64 stream_;
   std::vector<float> table_;
 };
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include <aom/random.hpp>
 #include <aom/world.hpp>
 
 #include "aom/core/pipeline_settings.hpp"
@@ -13,10 +14,7 @@ bool mayReachWorld(const std::string& kind) { return kind == "world" || kind == 
 std::uint64_t instanceSeed(std::uint64_t run_seed, const std::string& id) {
   std::uint64_t hash = 1469598103934665603ull;  // FNV-1a
   for (const unsigned char c : id) hash = (hash ^ c) * 1099511628211ull;
-  std::uint64_t z = run_seed ^ hash;  // splitmix64 finaliser
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-  return z ^ (z >> 31);
+  return splitMix64Mix(run_seed ^ hash);
 }
 
 class InstanceSet::InstanceContext final : public Context {

@@ -11,6 +11,7 @@
 #include <pcl/search/kdtree.h>
 #include <pcl/segmentation/extract_clusters.h>
 
+#include <aom/flood_fill.hpp>
 #include <aom/parallel.hpp>
 #include <aom/segmenter.hpp>
 
@@ -232,26 +233,20 @@ class TableCluster final : public Segmenter {
     for (std::int32_t seed = 0; seed < std::int32_t(K.pixelCount()); ++seed) {
       if (!candidate[std::size_t(seed)] || label[std::size_t(seed)] >= 0) continue;
       members.clear();
-      stack.assign(1, seed);
       label[std::size_t(seed)] = next_label;
       Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-      while (!stack.empty()) {
-        const std::int32_t i = stack.back();
-        stack.pop_back();
-        members.push_back(i);
-        sum += points[std::size_t(i)].cast<double>();
-        const int u = i % K.width, v = i / K.width;
-        for (int dv = -1; dv <= 1; ++dv)
-          for (int du = -1; du <= 1; ++du) {
-            const int nu = u + du, nv = v + dv;
-            if (nu < 0 || nv < 0 || nu >= K.width || nv >= K.height) continue;
-            const std::int32_t j = nv * K.width + nu;
-            if (!candidate[std::size_t(j)] || label[std::size_t(j)] >= 0) continue;
-            if ((points[std::size_t(j)] - points[std::size_t(i)]).squaredNorm() > tolerance2) continue;
+      floodFill8(
+          K.width, K.height, seed, stack,
+          [&](std::int32_t i, std::int32_t j) {
+            if (!candidate[std::size_t(j)] || label[std::size_t(j)] >= 0) return false;
+            if ((points[std::size_t(j)] - points[std::size_t(i)]).squaredNorm() > tolerance2) return false;
             label[std::size_t(j)] = next_label;
-            stack.push_back(j);
-          }
-      }
+            return true;
+          },
+          [&](std::int32_t i) {
+            members.push_back(i);
+            sum += points[std::size_t(i)].cast<double>();
+          });
       ++next_label;
       if (int(members.size()) < min_cluster_) continue;
       const double distance = (sum / double(members.size()) - centre).head<2>().norm();

@@ -480,21 +480,30 @@ struct JsonReader {
 
 }  // namespace
 
-std::vector<RecordedAction> readActions(const std::string& path) {
+/// Calls `line(where, object)` for each line of the JSON-lines file `path`
+/// that is not blank; each must be a JSON object (`rule` says what one holds).
+template <class Line>
+void forEachJsonLine(const std::string& path, const std::string& rule, Line&& line) {
   std::ifstream in(path);
   if (!in) throw Error("cannot read '" + path + "'");
-  std::vector<RecordedAction> actions;
-  std::string line;
-  for (int number = 1; std::getline(in, line); ++number) {
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+  std::string text;
+  for (int number = 1; std::getline(in, text); ++number) {
+    if (text.find_first_not_of(" \t\r") == std::string::npos) continue;
     const std::string where = at(path, number);
     json j;
     try {
-      j = json::parse(line);
+      j = json::parse(text);
     } catch (const json::exception& e) {
-      throw Error(where + "not a JSON object (" + e.what() + "); each line of actions.jsonl is one action");
+      throw Error(where + "not a JSON object (" + e.what() + "); " + rule);
     }
-    if (!j.is_object()) throw Error(where + "not a JSON object; each line of actions.jsonl is one action");
+    if (!j.is_object()) throw Error(where + "not a JSON object; " + rule);
+    line(where, j);
+  }
+}
+
+std::vector<RecordedAction> readActions(const std::string& path) {
+  std::vector<RecordedAction> actions;
+  forEachJsonLine(path, "each line of actions.jsonl is one action", [&](const std::string& where, const json& j) {
     const JsonReader r{j, where};
     RecordedAction a;
     const std::string type = r.need("type").is_string() ? r.need("type").get<std::string>() : "";
@@ -543,7 +552,7 @@ std::vector<RecordedAction> readActions(const std::string& path) {
     a.call_s = j.contains("call_s") ? r.real("call_s") : 0.0;
     if (!j.contains("outcome")) rederiveTruthVerdict(a.result);
     actions.push_back(std::move(a));
-  }
+  });
   return actions;
 }
 
@@ -558,19 +567,8 @@ std::string toJsonLine(const RecordedEstimate& e) {
 }
 
 std::vector<RecordedEstimate> readEstimates(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error("cannot read '" + path + "'");
   std::vector<RecordedEstimate> estimates;
-  std::string line;
-  for (int number = 1; std::getline(in, line); ++number) {
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    const std::string where = at(path, number);
-    json j;
-    try {
-      j = json::parse(line);
-    } catch (const json::exception& e) {
-      throw Error(where + "not a JSON object (" + e.what() + ")");
-    }
+  forEachJsonLine(path, "each line is one motion estimate", [&](const std::string& where, const json& j) {
     const JsonReader r{j, where};
     RecordedEstimate e;
     e.loop = int(r.integer("loop", 1)) - 1;
@@ -588,7 +586,7 @@ std::vector<RecordedEstimate> readEstimates(const std::string& path) {
     e.estimate.path_cost = r.real("path_cost");
     if (j.contains("reason") && j.at("reason").is_string()) e.estimate.reason = j.at("reason").get<std::string>();
     estimates.push_back(std::move(e));
-  }
+  });
   return estimates;
 }
 

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <aom/flood_fill.hpp>
+
 namespace aom::scene {
 namespace {
 
@@ -33,24 +35,17 @@ Candidates pixelsAbove(const RgbdFrame& frame, const TablePlane& plane, double m
 SceneObject grow(const Intrinsics& K, const Candidates& c, std::vector<std::uint8_t>& seen, std::int32_t seed,
                  float gap2) {
   SceneObject object;
-  std::vector<std::int32_t> stack{seed};
+  std::vector<std::int32_t> stack;
   seen[std::size_t(seed)] = 1;
-  while (!stack.empty()) {
-    const std::int32_t i = stack.back();
-    stack.pop_back();
-    object.pixels.push_back(i);
-    const int u = i % K.width, v = i / K.width;
-    for (int dv = -1; dv <= 1; ++dv)
-      for (int du = -1; du <= 1; ++du) {
-        const int nu = u + du, nv = v + dv;
-        if (nu < 0 || nv < 0 || nu >= K.width || nv >= K.height) continue;
-        const std::int32_t j = nv * K.width + nu;
-        if (!c.above[std::size_t(j)] || seen[std::size_t(j)]) continue;
-        if ((c.points[std::size_t(j)] - c.points[std::size_t(i)]).squaredNorm() > gap2) continue;
+  floodFill8(
+      K.width, K.height, seed, stack,
+      [&](std::int32_t i, std::int32_t j) {
+        if (!c.above[std::size_t(j)] || seen[std::size_t(j)]) return false;
+        if ((c.points[std::size_t(j)] - c.points[std::size_t(i)]).squaredNorm() > gap2) return false;
         seen[std::size_t(j)] = 1;
-        stack.push_back(j);
-      }
-  }
+        return true;
+      },
+      [&](std::int32_t i) { object.pixels.push_back(i); });
   std::sort(object.pixels.begin(), object.pixels.end());
   return object;
 }

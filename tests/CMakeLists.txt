@@ -236,7 +236,7 @@ if(TARGET aom_pipeline AND TARGET aom_scene AND TARGET aom_report AND TARGET aom
   aom_test(aom_reader_findings_tests SOURCES unit/reader_findings_test.cpp)
   target_include_directories(aom_reader_findings_tests PRIVATE
     ${PROJECT_SOURCE_DIR}/framework/report/src ${PROJECT_SOURCE_DIR}/framework/pipeline/src)
-  target_link_libraries(aom_reader_findings_tests PRIVATE aom_pipeline aom_scene aom_report aom_evaluation aom_recording aom_sim_core)
+  target_link_libraries(aom_reader_findings_tests PRIVATE aom_pipeline aom_scene aom_report aom_evaluation aom_recording aom_sim_core aom_sweep)
 endif()
 
 # Real frames in (issue 21): aom import, the table plane, aom segment and the

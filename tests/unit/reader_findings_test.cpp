@@ -16,6 +16,7 @@
 #include "aom/pipeline/checkpoint.hpp"
 #include "aom/recording/recording.hpp"
 #include "aom/scene/frame_sources.hpp"
+#include "aom/sweep/sweep_file.hpp"
 #include "object_model.hpp"
 #include "ply_file.hpp"
 #include "state_codec.hpp"
@@ -223,6 +224,23 @@ TEST(ReaderFindings, AnEmptyOrCutShortPcdIsRefusedByNameBeforePclReadsIt) {
                                           "HEIGHT 2\nPOINTS 8\nDATA binary\n0123456789");
   EXPECT_NE(errorOf([&] { aom::scene::readOrganisedPcd(cut.string()); }).find("the file is cut short"), std::string::npos);
   fs::remove(cut);
+}
+
+}  // namespace
+
+namespace {
+
+// fuzz_sweep_file: a base config whose name is longer than the file system
+// allows made std::filesystem::is_regular_file throw (ENAMETOOLONG) out of the
+// reader, which aom sweep did not expect; now it is a problem of the base key.
+TEST(ReaderFindings, ASweepBaseNameTooLongForTheFileSystemIsAProblem) {
+  const fs::path file = written("sweep_long_base.yaml", bytesOf(kFindings / "sweep_file_base_name_too_long.yaml"));
+  aom::core::Problems problems;
+  EXPECT_EQ(errorOf([&] { aom::sweep::loadSweepFile(file.string(), problems); }), "");
+  bool named = false;
+  for (const std::string& problem : problems.formatted())
+    named = named || (problem.find("base") != std::string::npos && problem.find("File name too long") != std::string::npos);
+  EXPECT_TRUE(named) << (problems.formatted().empty() ? "no problems" : problems.formatted().front());
 }
 
 }  // namespace

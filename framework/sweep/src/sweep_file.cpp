@@ -30,6 +30,22 @@ const std::vector<std::string>& defaultMetrics() {
 
 namespace {
 
+// The filesystem's answers without exceptions: a name the system refuses (one
+// too long, found by fuzz_sweep_file) reads as missing, with the reason.
+bool isFile(const fs::path& path) {
+  std::error_code error;
+  return fs::is_regular_file(path, error);
+}
+bool isFolder(const fs::path& path) {
+  std::error_code error;
+  return fs::is_directory(path, error);
+}
+std::string whyNotAFile(const fs::path& path) {
+  std::error_code error;
+  const bool exists = fs::exists(path, error);
+  return error ? error.message() : exists ? "not a file" : "no such file";
+}
+
 const std::vector<std::string> kTopKeys{"name",   "description", "base",    "set",        "variants", "objects",
                                         "object_key", "seeds",   "repeat",  "time_limit", "metrics",  "baseline",
                                         "bootstrap"};
@@ -114,7 +130,7 @@ class SweepReader {
     std::ifstream in(path_);
     if (!in) {
       problems_.add({path_, 0}, "", std::string("cannot read the sweep file: ") +
-                                        (fs::exists(path_) ? "permission denied" : "no such file"));
+                                        (isFile(path_) ? "permission denied" : whyNotAFile(path_)));
       return {};
     }
     std::stringstream text;
@@ -176,9 +192,8 @@ class SweepReader {
     const fs::path written(expanded.value());
     const fs::path path =
         written.is_absolute() ? written : (fs::path(path_).parent_path() / written).lexically_normal();
-    if (!fs::is_regular_file(path))
-      problems_.add(node.location(), key, "cannot read config '" + path.string() + "': " +
-                                              (fs::exists(path) ? "not a file" : "no such file") +
+    if (!isFile(path))
+      problems_.add(node.location(), key, "cannot read config '" + path.string() + "': " + whyNotAFile(path) +
                                               " (paths are relative to the sweep file)");
     return path.string();
   }
@@ -331,11 +346,10 @@ class SweepReader {
     const fs::path path(folder);
     if (folder.empty())
       problems_.add(at, key, "recording: expected a folder (the run folder of aom run --record)");
-    else if (!fs::is_directory(path))
+    else if (!isFolder(path))
       problems_.add(at, key,
                     "recording folder '" + folder + "' not found (relative paths are from the working folder, as for aom run)");
-    else if (!fs::is_regular_file(path / "associations.txt") &&
-             !(fs::is_regular_file(path / "rgb.txt") && fs::is_regular_file(path / "depth.txt")))
+    else if (!isFile(path / "associations.txt") && !(isFile(path / "rgb.txt") && isFile(path / "depth.txt")))
       problems_.add(at, key,
                     "folder '" + folder + "' holds no recording: it has neither associations.txt nor rgb.txt and depth.txt "
                     "(the TUM RGB-D layout); give the folder of a run made with aom run --record or record: true");
@@ -397,7 +411,7 @@ class SweepReader {
   void checkMeshFile(const ObjectChoice& choice, const std::string& key) {
     if (choice.value.rfind("mesh:", 0) != 0) return;
     const auto path = expanded(choice.value.substr(5), choice.location, key);
-    if (path && !fs::is_regular_file(*path))
+    if (path && !isFile(*path))
       problems_.add(choice.location, key,
                     "mesh file '" + *path + "' not found (relative paths are from the working folder, as for aom run)");
   }
@@ -565,7 +579,7 @@ void validateCellConfigs(const SweepSpec& spec, const std::vector<std::string>& 
   std::set<std::string> reported;  // the same problem of a base config once, not once per cell
   for (const auto& variant : spec.variants)
     for (const auto& object : spec.objects) {
-      if (variant.config.empty() || !fs::is_regular_file(variant.config)) continue;  // already reported
+      if (variant.config.empty() || !isFile(variant.config)) continue;  // already reported
       core::ConfigRequest request;
       request.path = variant.config;
       request.extra_plugin_paths = plugin_paths;

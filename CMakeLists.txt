@@ -41,6 +41,25 @@ set(AOM_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/aom/plugins)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
+# Sanitized builds (`make test-asan`, `make test-tsan`), each in its own build
+# folder: "address" is AddressSanitizer + UndefinedBehaviorSanitizer, "thread"
+# is ThreadSanitizer. Every target (host, plugins, tests) is instrumented; a
+# finding aborts the process (-fno-sanitize-recover=all), so a test fails.
+set(AOM_SANITIZE "" CACHE STRING "Sanitizers for every target: address (ASan + UBSan) or thread (TSan); empty for none")
+if(AOM_SANITIZE STREQUAL "address")
+  set(aom_sanitize_flags -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+elseif(AOM_SANITIZE STREQUAL "thread")
+  set(aom_sanitize_flags -fsanitize=thread -fno-omit-frame-pointer)
+elseif(NOT AOM_SANITIZE STREQUAL "")
+  message(FATAL_ERROR "AOM_SANITIZE='${AOM_SANITIZE}': expected address, thread or nothing")
+endif()
+if(aom_sanitize_flags)
+  # -O1 -g1 (after the build type's flags, so they win): line tables for the
+  # reports' stack traces at a fraction of -O2 -g's compile time.
+  add_compile_options(-O1 -g1 ${aom_sanitize_flags})
+  add_link_options(${aom_sanitize_flags})
+endif()
+
 add_subdirectory(sdk)
 if(AOM_FUZZ)
   add_subdirectory(tests/fuzz)

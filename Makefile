@@ -5,7 +5,7 @@ JOBS ?= $(shell nproc)
 CMAKE_ARGS ?=
 AOM := $(BUILD_DIR)/bin/aom
 
-.PHONY: all deps configure build run test bench acceptance fuzz clean
+.PHONY: all deps configure build run test test-asan test-tsan bench acceptance fuzz clean
 
 all: build
 
@@ -46,6 +46,28 @@ fuzz: deps
 	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DAOM_FUZZ=ON $(CMAKE_ARGS)
 	cmake --build $(FUZZ_BUILD_DIR) -j $(JOBS)
 	bash scripts/run_fuzz.sh $(FUZZ_BUILD_DIR) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
+
+# The whole suite under AddressSanitizer + UndefinedBehaviorSanitizer
+# (-fno-sanitize-recover=all: any report fails its test), in its own folder.
+ASAN_BUILD_DIR ?= build-asan
+test-asan: deps
+	cmake -S . -B $(ASAN_BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release -DAOM_SANITIZE=address $(CMAKE_ARGS)
+	cmake --build $(ASAN_BUILD_DIR) -j $(JOBS)
+	bash scripts/run_sanitized_tests.sh address $(ASAN_BUILD_DIR) $(JOBS)
+
+# The tests that exercise threads under ThreadSanitizer, in its own folder:
+# parallelFor and its users (model fusion, voxel map, view casting, colour
+# ICP, table clusters), the watchdog thread, the background checkpoint
+# writer, the Fig. 6 thread of `aom run` (end to end), the sweep runner and
+# cgal_poisson's spacing thread. Only the programs they need are built.
+TSAN_BUILD_DIR ?= build-tsan
+TSAN_TARGETS ?= aom aom_unit_tests aom_perception_tests aom_planning_tests aom_evaluation_tests \
+                aom_end_to_end_tests aom_sweep_tests
+TSAN_TESTS ?= ^(ParallelFor|Watchdog|WatchdogDeathTest|CheckpointStore|EndToEnd|sweep\.SweepRunner|ModelFusion|ModelLoopLabels|ModelSmoothing|QualityFigures|InterLoopRegistration|VoxelMapParallel|VoxelMapCastViews|IcpColorPointToPlane|TableCluster|CgalPoisson)\.
+test-tsan: deps
+	cmake -S . -B $(TSAN_BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release -DAOM_SANITIZE=thread -DAOM_BUILD_EXAMPLES=OFF $(CMAKE_ARGS)
+	cmake --build $(TSAN_BUILD_DIR) -j $(JOBS) --target $(TSAN_TARGETS)
+	bash scripts/run_sanitized_tests.sh thread $(TSAN_BUILD_DIR) $(JOBS) -R '$(TSAN_TESTS)'
 
 clean:
 	rm -rf $(BUILD_DIR)

@@ -53,6 +53,22 @@ elseif(AOM_SANITIZE STREQUAL "thread")
 elseif(NOT AOM_SANITIZE STREQUAL "")
   message(FATAL_ERROR "AOM_SANITIZE='${AOM_SANITIZE}': expected address, thread or nothing")
 endif()
+if(AOM_SANITIZE STREQUAL "address")
+  # LeakSanitizer and a library unloaded with a plugin: gflags (loaded with
+  # glog by Ceres, which the loop_optimizers plugin links) keeps its flag
+  # registry in heap objects that only its own statics point to and never
+  # frees them. When the plugin is closed gflags is unmapped with it, and
+  # LeakSanitizer, no longer seeing those statics, reports the registry as
+  # leaked from an "<unknown module>", which no suppression can name.
+  # Linking glog and gflags into every executable keeps them loaded for the
+  # whole process, so the registry stays reachable; the plugin then uses these
+  # same copies. Nothing of aom changes: only when the two are unloaded.
+  find_library(AOM_GFLAGS_LIBRARY gflags)
+  find_library(AOM_GLOG_LIBRARY glog)
+  if(AOM_GFLAGS_LIBRARY AND AOM_GLOG_LIBRARY)
+    string(APPEND CMAKE_EXE_LINKER_FLAGS " -Wl,--push-state,--no-as-needed ${AOM_GLOG_LIBRARY} ${AOM_GFLAGS_LIBRARY} -Wl,--pop-state")
+  endif()
+endif()
 if(aom_sanitize_flags)
   # -O1 -g1 (after the build type's flags, so they win): line tables for the
   # reports' stack traces at a fraction of -O2 -g's compile time.

@@ -1,5 +1,13 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
+# Listing a test program's tests (gtest_discover_tests, at build time): the
+# conformance program scans every plugin for its list, which under a
+# sanitizer on a busy 2-core machine took more than 60 s.
+if(AOM_SANITIZE)
+  set(AOM_TEST_DISCOVERY_TIMEOUT 600)
+else()
+  set(AOM_TEST_DISCOVERY_TIMEOUT 60)
+endif()
 
 # Deliberately broken plugin libraries, each in its own folder so that a test
 # can load exactly one of them.
@@ -34,7 +42,7 @@ function(aom_test name)
     add_dependencies(${name} ${ARG_DEPENDS})
   endif()
   # AOM_PLUGIN_PATH is cleared so that a developer's own plugins do not change the results.
-  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT ${AOM_TEST_DISCOVERY_TIMEOUT}
     PROPERTIES ENVIRONMENT "AOM_PLUGIN_PATH=")
 endfunction()
 

@@ -17,7 +17,7 @@ endfunction()
 # aom_sweep_test(NAME SOURCES... [DEPENDS targets...]): one ctest test per GoogleTest test.
 function(aom_sweep_test name)
   aom_sweep_executable(${name} ${ARGN})
-  gtest_discover_tests(${name} TEST_PREFIX "sweep." WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60
+  gtest_discover_tests(${name} TEST_PREFIX "sweep." WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT ${AOM_TEST_DISCOVERY_TIMEOUT}
     PROPERTIES ENVIRONMENT "AOM_PLUGIN_PATH=" LABELS sweep)
 endfunction()
 

@@ -54,19 +54,26 @@ elseif(NOT AOM_SANITIZE STREQUAL "")
   message(FATAL_ERROR "AOM_SANITIZE='${AOM_SANITIZE}': expected address, thread or nothing")
 endif()
 if(AOM_SANITIZE STREQUAL "address")
-  # LeakSanitizer and a library unloaded with a plugin: gflags (loaded with
+  # LeakSanitizer and libraries unloaded with a plugin. gflags (loaded with
   # glog by Ceres, which the loop_optimizers plugin links) keeps its flag
-  # registry in heap objects that only its own statics point to and never
-  # frees them. When the plugin is closed gflags is unmapped with it, and
-  # LeakSanitizer, no longer seeing those statics, reports the registry as
-  # leaked from an "<unknown module>", which no suppression can name.
-  # Linking glog and gflags into every executable keeps them loaded for the
-  # whole process, so the registry stays reachable; the plugin then uses these
-  # same copies. Nothing of aom changes: only when the two are unloaded.
-  find_library(AOM_GFLAGS_LIBRARY gflags)
-  find_library(AOM_GLOG_LIBRARY glog)
-  if(AOM_GFLAGS_LIBRARY AND AOM_GLOG_LIBRARY)
-    string(APPEND CMAKE_EXE_LINKER_FLAGS " -Wl,--push-state,--no-as-needed ${AOM_GLOG_LIBRARY} ${AOM_GFLAGS_LIBRARY} -Wl,--pop-state")
+  # registry, and OpenNI2 (the openni2 plugin) some of its own state, in heap
+  # objects that only their own statics point to and that they never free.
+  # When the plugin is closed (after `aom plugins`' scan, or its last
+  # instance) the library is unmapped with it, and LeakSanitizer, no longer
+  # seeing those statics, reports the objects as leaked from an
+  # "<unknown module>", which no suppression can name. Linking these
+  # libraries into every executable keeps them loaded for the whole process,
+  # so the objects stay reachable; the plugins then use these same copies.
+  # Nothing of aom changes: only when the libraries are unloaded.
+  foreach(resident glog gflags OpenNI2)
+    find_library(AOM_RESIDENT_${resident} ${resident})
+    if(AOM_RESIDENT_${resident})
+      list(APPEND aom_resident_libraries ${AOM_RESIDENT_${resident}})
+    endif()
+  endforeach()
+  if(aom_resident_libraries)
+    list(JOIN aom_resident_libraries " " aom_resident_libraries)
+    string(APPEND CMAKE_EXE_LINKER_FLAGS " -Wl,--push-state,--no-as-needed ${aom_resident_libraries} -Wl,--pop-state")
   endif()
 endif()
 if(aom_sanitize_flags)

@@ -41,6 +41,48 @@ set(AOM_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/aom/plugins)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
+# Sanitized builds (`make test-asan`, `make test-tsan`), each in its own build
+# folder: "address" is AddressSanitizer + UndefinedBehaviorSanitizer, "thread"
+# is ThreadSanitizer. Every target (host, plugins, tests) is instrumented; a
+# finding aborts the process (-fno-sanitize-recover=all), so a test fails.
+set(AOM_SANITIZE "" CACHE STRING "Sanitizers for every target: address (ASan + UBSan) or thread (TSan); empty for none")
+if(AOM_SANITIZE STREQUAL "address")
+  set(aom_sanitize_flags -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+elseif(AOM_SANITIZE STREQUAL "thread")
+  set(aom_sanitize_flags -fsanitize=thread -fno-omit-frame-pointer)
+elseif(NOT AOM_SANITIZE STREQUAL "")
+  message(FATAL_ERROR "AOM_SANITIZE='${AOM_SANITIZE}': expected address, thread or nothing")
+endif()
+if(AOM_SANITIZE STREQUAL "address")
+  # LeakSanitizer and libraries unloaded with a plugin. gflags (loaded with
+  # glog by Ceres, which the loop_optimizers plugin links) keeps its flag
+  # registry, and OpenNI2 (the openni2 plugin) some of its own state, in heap
+  # objects that only their own statics point to and that they never free.
+  # When the plugin is closed (after `aom plugins`' scan, or its last
+  # instance) the library is unmapped with it, and LeakSanitizer, no longer
+  # seeing those statics, reports the objects as leaked from an
+  # "<unknown module>", which no suppression can name. Linking these
+  # libraries into every executable keeps them loaded for the whole process,
+  # so the objects stay reachable; the plugins then use these same copies.
+  # Nothing of aom changes: only when the libraries are unloaded.
+  foreach(resident glog gflags OpenNI2)
+    find_library(AOM_RESIDENT_${resident} ${resident})
+    if(AOM_RESIDENT_${resident})
+      list(APPEND aom_resident_libraries ${AOM_RESIDENT_${resident}})
+    endif()
+  endforeach()
+  if(aom_resident_libraries)
+    list(JOIN aom_resident_libraries " " aom_resident_libraries)
+    string(APPEND CMAKE_EXE_LINKER_FLAGS " -Wl,--push-state,--no-as-needed ${aom_resident_libraries} -Wl,--pop-state")
+  endif()
+endif()
+if(aom_sanitize_flags)
+  # -O1 -g1 (after the build type's flags, so they win): line tables for the
+  # reports' stack traces at a fraction of -O2 -g's compile time.
+  add_compile_options(-O1 -g1 ${aom_sanitize_flags})
+  add_link_options(${aom_sanitize_flags})
+endif()
+
 add_subdirectory(sdk)
 if(AOM_FUZZ)
   add_subdirectory(tests/fuzz)

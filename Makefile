@@ -5,7 +5,7 @@ JOBS ?= $(shell nproc)
 CMAKE_ARGS ?=
 AOM := $(BUILD_DIR)/bin/aom
 
-.PHONY: all deps configure build run test bench acceptance fuzz clean
+.PHONY: all deps configure build run test bench acceptance faults fuzz clean
 
 all: build
 
@@ -31,6 +31,15 @@ ACCEPTANCE_DIR ?= runs/acceptance/$(shell date +%Y%m%d-%H%M%S)
 acceptance: build
 	$(AOM) sweep configs/sweeps/acceptance.yaml --jobs $(JOBS) --out $(ACCEPTANCE_DIR)
 	python3 scripts/acceptance_table.py $(ACCEPTANCE_DIR)
+
+# The fault campaign (configs/sweeps/faults.yaml: the fast default job under
+# injected camera and arm faults) into a new folder; killed runs are resumed;
+# prints the table and fails when the targets are missed. FAULTS_ARGS runs a
+# subset, e.g. FAULTS_ARGS="--seeds 1".
+FAULTS_DIR ?= runs/faults/$(shell date +%Y%m%d-%H%M%S)
+FAULTS_ARGS ?=
+faults: build
+	nice python3 scripts/fault_campaign.py --aom $(AOM) --jobs $(JOBS) --out $(FAULTS_DIR) $(FAULTS_ARGS) configs/sweeps/faults.yaml
 
 bench: deps
 	cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release -DAOM_BUILD_BENCHMARKS=ON $(CMAKE_ARGS)

@@ -1,5 +1,6 @@
 # One folder per plugin library.
 add_subdirectory(fixtures)
+add_subdirectory(faults)
 add_subdirectory(sim)
 add_subdirectory(table_cluster)
 add_subdirectory(opencv_features)

@@ -54,7 +54,7 @@ aom_test(aom_integration_tests DEPENDS aom aom_fixtures ${broken_targets} SOURCE
   integration/registry_test.cpp
   integration/cli_test.cpp)
 
-aom_test(aom_conformance_tests DEPENDS aom_fixtures aom_stalling_arm SOURCES
+aom_test(aom_conformance_tests DEPENDS aom_fixtures aom_stalling_arm aom_faults SOURCES
   conformance/conformance_support.cpp
   conformance/any_plugin_test.cpp
   conformance/sensing_kinds_test.cpp
@@ -79,8 +79,9 @@ endif()
 
 # The simulated world's own correctness (objects, kinematics, sensor model, physics).
 if(TARGET aom_sim_core)
-  aom_test(aom_sim_tests DEPENDS aom_sim SOURCES
+  aom_test(aom_sim_tests DEPENDS aom_sim aom_faults SOURCES
     sim/objects_test.cpp
+    sim/faults_test.cpp
     sim/wam_kinematics_test.cpp
     sim/kinect_model_test.cpp
     sim/sim_host.cpp
@@ -163,7 +164,7 @@ if(TARGET aom_pipeline AND TARGET aom_sim)
   target_include_directories(aom_end_to_end_tests PRIVATE integration)
   target_link_libraries(aom_end_to_end_tests PRIVATE nlohmann_json::nlohmann_json aom_pipeline aom_perception)
   foreach(plugin_target aom_sim aom_table_cluster aom_opencv_features aom_registration aom_loop_optimizers
-                        aom_push_planners aom_feasibility aom_task_scorers aom_meshers aom_stalling_arm)
+                        aom_push_planners aom_feasibility aom_task_scorers aom_meshers aom_stalling_arm aom_faults)
     if(TARGET ${plugin_target})
       add_dependencies(aom_end_to_end_tests ${plugin_target})
     endif()

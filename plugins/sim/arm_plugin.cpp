@@ -59,6 +59,7 @@ class SimArm final : public Arm, private MotionCostModel {
  protected:
   void onConfigure(const Params& params, Context& context) override {
     world_ = &simWorldOf(context.instance<World>(params.text("world")), "world", params.text("world"));
+    disturbance_.attach(*world_);
     Pose3 base(Eigen::AngleAxisd(params.real("base_yaw_deg") * M_PI / 180, Eigen::Vector3d::UnitZ()));
     base.translation() = vector3(params.reals("base_position"));
     wam_ = std::make_unique<WamKinematics>(base, params.real("tool_length"));
@@ -77,6 +78,7 @@ class SimArm final : public Arm, private MotionCostModel {
   }
 
   const MotionCostModel* doMotionCost() const override { return this; }
+  ObjectDisturbance* doDisturbance() override { return &disturbance_; }
   // The push-noise generator is the arm's own state; the gripper is in the physics.
   void onSaveState(StateWriter& out) const override {
     std::ostringstream text;
@@ -308,6 +310,7 @@ class SimArm final : public Arm, private MotionCostModel {
   }
 
   SimWorld* world_ = nullptr;
+  WorldDisturbance disturbance_;  ///< ObjectDisturbance through the world (faulty_arm, tests)
   std::unique_ptr<WamKinematics> wam_;
   bool check_reach_ = true;
   double speed_ = 0.15, push_speed_ = 0.05, angular_speed_ = 1.2, clearance_ = 0.03, safe_height_ = 0.2, push_noise_ = 0.0;

@@ -87,6 +87,7 @@ class MjcfArm final : public Arm, private MotionCostModel {
  protected:
   void onConfigure(const Params& params, Context& context) override {
     world_ = &simWorldOf(context.instance<World>(params.text("world")), "world", params.text("world"));
+    disturbance_.attach(*world_);
     const std::string model = params.text("model");
     if (model.empty())
       throw ConfigError("model", "no robot model given: set model to the robot's MJCF file, e.g. "
@@ -122,6 +123,7 @@ class MjcfArm final : public Arm, private MotionCostModel {
   }
 
   const MotionCostModel* doMotionCost() const override { return this; }
+  ObjectDisturbance* doDisturbance() override { return &disturbance_; }
 
   ActionResult doPush(const PushAction& action) override {
     JointPlan motion;
@@ -334,6 +336,7 @@ class MjcfArm final : public Arm, private MotionCostModel {
   }
 
   SimWorld* world_ = nullptr;
+  WorldDisturbance disturbance_;  ///< ObjectDisturbance through the world (faulty_arm, tests)
   RobotControllerConfig controller_config_;
   std::unique_ptr<RobotController> controller_;
   PlanSettings settings_;

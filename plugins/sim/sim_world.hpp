@@ -6,6 +6,8 @@
 #include <memory>
 #include <vector>
 
+#include <aom/arm.hpp>
+
 #include "object_model.hpp"
 #include "physics.hpp"
 
@@ -32,6 +34,26 @@ class SimWorld {
   /// The arms call this after every push and support change they carried
   /// out: the world's test disturbances (`test_disturbance`) act here.
   virtual void afterArmAction(bool support_change) = 0;
+  /// An outside agent moves the object (ObjectDisturbance, which the arms
+  /// offer through WorldDisturbance): the world places it and lets it settle.
+  virtual void nudgeObject(const Eigen::Vector2d& shift_W, double yaw_rad) = 0;
+  virtual void tipObject(double axis_angle_rad, double direction) = 0;
+  virtual void dropObject(double height, double tumble_rad, double axis_angle_rad) = 0;
+};
+
+/// The arms' ObjectDisturbance: forwarded to their world, which alone holds
+/// the object's pose (the arms' sources never name it).
+class WorldDisturbance final : public ObjectDisturbance {
+ public:
+  void attach(SimWorld& world) { world_ = &world; }
+  void nudgeObject(const Eigen::Vector2d& shift_W, double yaw_rad) override { world_->nudgeObject(shift_W, yaw_rad); }
+  void tipObject(double axis_angle_rad, double direction) override { world_->tipObject(axis_angle_rad, direction); }
+  void dropObject(double height, double tumble_rad, double axis_angle_rad) override {
+    world_->dropObject(height, tumble_rad, axis_angle_rad);
+  }
+
+ private:
+  SimWorld* world_ = nullptr;
 };
 
 /// The SimWorld behind a world instance, or a ConfigError naming `key`.

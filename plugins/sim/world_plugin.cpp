@@ -86,23 +86,53 @@ class MujocoWorld final : public World, public SimWorld {
     int& seen = support_change ? support_changes_seen_ : pushes_seen_;
     ++seen;
     if (disturbance_ == "none" || support_change != disturb_on_support_change_ || seen != disturb_after_) return;
-    Pose3 T = physics_->objectPose();
     if (disturbance_ == "tip") {
-      const Eigen::Vector3d centre = T * object_.bounds().center().cast<double>();
-      const Eigen::Vector3d axis = disturb_axis_ == "x" ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
-      const Eigen::Matrix3d R = Eigen::AngleAxisd(M_PI / 2, axis).toRotationMatrix();
-      T.linear() = R * T.linear();
-      T.translation() = centre - T.linear() * object_.bounds().center().cast<double>();
-      double lowest = 1e9;
-      for (const Eigen::Vector3f& v : object_.mesh.positions) lowest = std::min(lowest, (T * v.cast<double>()).z());
-      T.translation().z() += 0.002 - lowest;
+      tipObject(disturb_axis_ == "x" ? 0.0 : M_PI / 2, 1.0);
     } else {
+      Pose3 T = physics_->objectPose();
       T.translation() = Eigen::Vector3d(0.0, -(physics_->config().table_size.y() / 2 + 0.4), -0.3);
+      physics_->placeObject(T);
+      physics_->settle(2.0);
     }
-    physics_->placeObject(T);
-    physics_->settle(2.0);
     log().warn("test_disturbance: the object was " + std::string(disturbance_ == "tip" ? "tipped onto another face" : "put off the table") +
                " after " + (support_change ? "support change " : "push ") + std::to_string(seen));
+  }
+
+  void nudgeObject(const Eigen::Vector2d& shift_W, double yaw_rad) override {
+    const Pose3 T = physics_->objectPose();
+    const Eigen::Vector3d centre = T * object_.bounds().center().cast<double>();
+    Pose3 moved = Pose3::Identity();
+    moved.translation() = Eigen::Vector3d(shift_W.x(), shift_W.y(), 0.0) + centre;
+    moved.linear() = Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    Pose3 to_origin = Pose3::Identity();
+    to_origin.translation() = -centre;
+    Pose3 placed = moved * to_origin * T;
+    placed.translation().z() += 0.001;  // lifted a hair so that it does not start in the table
+    physics_->placeObject(placed);
+    physics_->settle(2.0);
+  }
+
+  void tipObject(double axis_angle_rad, double direction) override {
+    Pose3 T = physics_->objectPose();
+    const Eigen::Vector3d centre = T * object_.bounds().center().cast<double>();
+    const Eigen::Vector3d axis(std::cos(axis_angle_rad), std::sin(axis_angle_rad), 0.0);
+    const Eigen::Matrix3d R = Eigen::AngleAxisd((direction < 0 ? -1.0 : 1.0) * M_PI / 2, axis).toRotationMatrix();
+    T.linear() = R * T.linear();
+    T.translation() = centre - T.linear() * object_.bounds().center().cast<double>();
+    standOnTable(T, 0.002);
+    physics_->placeObject(T);
+    physics_->settle(2.0);
+  }
+
+  void dropObject(double height, double tumble_rad, double axis_angle_rad) override {
+    Pose3 T = physics_->objectPose();
+    const Eigen::Vector3d centre = T * object_.bounds().center().cast<double>();
+    const Eigen::Vector3d axis(std::cos(axis_angle_rad), std::sin(axis_angle_rad), 0.0);
+    T.linear() = Eigen::AngleAxisd(tumble_rad, axis).toRotationMatrix() * T.linear();
+    T.translation() = centre - T.linear() * object_.bounds().center().cast<double>();
+    standOnTable(T, std::max(0.002, height));
+    physics_->placeObject(T);
+    physics_->settle(3.0);
   }
 
   Physics& physics() override { return *physics_; }
@@ -270,6 +300,13 @@ class MujocoWorld final : public World, public SimWorld {
       throw ConfigError("object", "'" + object_.name + "' (" + std::to_string(size.x()) + " x " + std::to_string(size.y()) +
                                       " m) at (" + std::to_string(xy.x()) + ", " + std::to_string(xy.y()) +
                                       ") does not fit on the table; enlarge table_size or move object_start");
+  }
+
+  /// Moves T along z so that the object's lowest vertex stands `clearance` above the table.
+  void standOnTable(Pose3& T, double clearance) const {
+    double lowest = 1e9;
+    for (const Eigen::Vector3f& v : object_.mesh.positions) lowest = std::min(lowest, (T * v.cast<double>()).z());
+    T.translation().z() += clearance - lowest;
   }
 
   ObjectModel object_;

@@ -25,6 +25,7 @@ class SimHost {
   /// Ground truth, allowed in the world's own tests only.
   const GroundTruth& truth() const { return *GroundTruthAccess::of(world()); }
   core::InstanceSet& instances() const { return *instances_; }
+  const std::string& runDirectory() const { return run_directory_; }
 
  private:
   std::string run_directory_;

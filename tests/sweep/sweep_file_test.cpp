@@ -95,7 +95,7 @@ INSTANTIATE_TEST_SUITE_P(ConfigsSweeps, ExampleSweep, ::testing::ValuesIn(yamlFi
 // The example sweeps, the replay one, and the three whose figures the README quotes.
 TEST(SweepFile, TheExamplesAreTheFourOfTheIssueTheReplayOneAndTheMeasuredOnes) {
   EXPECT_EQ(yamlFiles("configs/sweeps"),
-            (std::vector<std::string>{"acceptance.yaml", "acceptance_sigma.yaml", "asift_vs_orb.yaml", "loop_optimizers.yaml", "object_configs.yaml",
+            (std::vector<std::string>{"acceptance.yaml", "acceptance_sigma.yaml", "asift_vs_orb.yaml", "faults.yaml", "loop_optimizers.yaml", "object_configs.yaml",
                                       "registration.yaml", "replay_registration.yaml", "robustness.yaml",
                                       "stability_checks.yaml"}));
 }

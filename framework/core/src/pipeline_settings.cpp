@@ -52,6 +52,9 @@ const ParamSchema& pipelineSchema() {
     // Inner loop: one rotation of the object on its current support.
     s.real("loop_degrees", 360.0, "deg", "accumulated rotation about the table normal that closes a loop").range(90, 720);
     s.integer("max_pushes_per_loop", 60, "", "pushes after which a loop is closed whatever it turned").range(2, 1000);
+    s.integer("camera_retries", 5, "", "captures in a row that may fail with a device error (a dropped frame) "
+              "before the run stops with what it has")
+        .range(1, 100);
     s.integer("max_failed_pushes", 3, "", "consecutive failed pushes or registrations before the loop ends early")
         .range(1, 100);
     s.real("min_step_fitness", 0.3, "", "registration fitness below which a step is re-captured and re-planned")

@@ -233,7 +233,7 @@ class Pipeline::Impl {
   Capture capture(const std::optional<Eigen::Vector3d>& last_centroid) {
     for (int attempt = 0; attempt < 3; ++attempt) {
       Capture c;
-      c.rgbd = p_.camera->capture();
+      c.rgbd = captureFrame();
       if (observer_) observer_->onFrameCaptured(c.rgbd);
       c.segmentation = p_.segmenter->segment(c.rgbd, {last_centroid});
       if (observer_) observer_->onFrameSegmented(c.rgbd, c.segmentation);
@@ -243,6 +243,34 @@ class Pipeline::Impl {
     }
     throw Error("object lost: three captures in a row found no object on the table within the segmenter's reach of where "
                 "it was (it left the table or the workspace)");
+  }
+
+  /// One frame; a device error (a frame that never came) is retried up to
+  /// camera_retries times in a row, as a driver's timeout is.
+  RgbdFrame captureFrame() {
+    for (int attempt = 1;; ++attempt) {
+      try {
+        return p_.camera->capture();
+      } catch (const DeviceError& error) {
+        if (attempt >= s_.camera_retries)
+          throw Error("the camera delivered no frame in " + std::to_string(attempt) + " tries (pipeline.camera_retries): " +
+                      error.what());
+        log_.warn(std::string("capture failed: ") + error.what() + "; trying again (" + std::to_string(attempt) + " of " +
+                  std::to_string(s_.camera_retries) + ")");
+      }
+    }
+  }
+
+  /// An arm action; a device error the arm throws is a failed action (what
+  /// happened to the object is the camera's to see), not the end of the run.
+  template <class Call>
+  ActionResult armCall(const char* what, Call&& call) {
+    try {
+      return call();
+    } catch (const DeviceError& error) {
+      log_.warn(std::string(what) + ": the arm failed with a device error: " + error.what());
+      return {false, std::string("arm error: ") + error.what(), 0.0, Pose3::Identity()};
+    }
   }
 
   /// A capture after an action; "object lost" is also the action's verdict.
@@ -316,7 +344,7 @@ class Pipeline::Impl {
       PushPlan plan = p_.push_planner->plan(p.latest.rgbd, p.latest.segmentation.object_W, p.history);
       plan.action.object_top = objectTop(p.latest.segmentation.object_W, loop, record.pushes == 0);
       const auto push_start = Clock::now();
-      const ActionResult pushed = p_.arm->push(plan.action);
+      const ActionResult pushed = armCall("push", [&] { return p_.arm->push(plan.action); });
       if (observer_) {
         ActionRecord action;
         action.type = ActionRecord::Type::Push;
@@ -677,7 +705,7 @@ class Pipeline::Impl {
       log_.info("support change " + c.factors.task.name() + " (Θ " + fixed(c.theta, 4) + ")");
       const SupportChangeAction action{c.factors.task, obb};
       const auto change_start = Clock::now();
-      last = p_.arm->changeSupport(action);
+      last = armCall("support change", [&] { return p_.arm->changeSupport(action); });
       if (observer_) {
         ActionRecord done;
         done.type = ActionRecord::Type::SupportChange;

@@ -12,6 +12,7 @@ Settings settingsFrom(const Params& p) {
   s.loop_degrees = p.real("loop_degrees");
   s.max_pushes_per_loop = int(p.integer("max_pushes_per_loop"));
   s.max_failed_pushes = int(p.integer("max_failed_pushes"));
+  s.camera_retries = int(p.integer("camera_retries"));
   s.min_step_fitness = p.real("min_step_fitness");
   s.tip_max_tilt_deg = p.real("tip_max_tilt_deg");
   s.tip_max_height_change = p.real("tip_max_height_change");

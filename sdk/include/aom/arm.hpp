@@ -2,6 +2,8 @@
 // Kind "arm": carries out pushes and support changes. What an arm can tell
 // beyond that is a separate, optional capability (MotionCostModel), so that a
 // person-in-the-loop arm or a logging arm implements only what it can.
+// ObjectDisturbance is the other optional capability: moving the object as an
+// outside agent would (fault injection, tests), never used by the pipeline.
 #include <cmath>
 #include <string>
 
@@ -17,6 +19,28 @@ class MotionCostModel {
   virtual ~MotionCostModel() = default;
   virtual MotionEstimate estimatePush(const PushAction& action) const = 0;
   virtual MotionEstimate estimateSupportChange(const SupportChangeAction& action) const = 0;
+};
+
+/// Optional capability: moves the object as an outside agent would (a person's
+/// hand, an object that slips from the fingers), for fault injection
+/// (`faulty_arm`) and tests. The pipeline never calls it. Nothing comes back:
+/// where the object ends up is, as always, the camera's to find out. A
+/// simulated arm implements it through its world; a real cell could honour it
+/// by asking a person (the manual arm's prompt), or not offer it.
+class ObjectDisturbance {
+ public:
+  virtual ~ObjectDisturbance() = default;
+  /// Slides the object by `shift_W` (m, along the table) and turns it by
+  /// `yaw_rad` about the vertical through its centre, then lets it settle.
+  virtual void nudgeObject(const Eigen::Vector2d& shift_W, double yaw_rad) = 0;
+  /// Turns the object a quarter turn (sign of `direction`) about the
+  /// horizontal table axis at `axis_angle_rad` from +x through its centre, so
+  /// that a neighbouring side faces down, then lets it settle.
+  virtual void tipObject(double axis_angle_rad, double direction) = 0;
+  /// Lifts the object by `height` m, turns it by `tumble_rad` about the
+  /// horizontal axis at `axis_angle_rad` from +x and lets it fall and settle:
+  /// a grasp that lost it on the way up.
+  virtual void dropObject(double height, double tumble_rad, double axis_angle_rad) = 0;
 };
 
 class Arm : public Plugin {
@@ -36,11 +60,14 @@ class Arm : public Plugin {
   }
   /// nullptr when the arm cannot predict reachability or cost.
   const MotionCostModel* motionCost() const { return doMotionCost(); }
+  /// nullptr when the arm cannot move the object as an outside agent would.
+  ObjectDisturbance* disturbance() { return doDisturbance(); }
 
  protected:
   virtual ActionResult doPush(const PushAction& action) = 0;
   virtual ActionResult doChangeSupport(const SupportChangeAction& action) = 0;
   virtual const MotionCostModel* doMotionCost() const { return nullptr; }
+  virtual ObjectDisturbance* doDisturbance() { return nullptr; }
 
  private:
   void checkPush(const PushAction& action) {

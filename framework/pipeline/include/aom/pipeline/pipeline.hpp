@@ -40,6 +40,7 @@ struct Settings {
   double loop_degrees = 360.0;
   int max_pushes_per_loop = 60;
   int max_failed_pushes = 3;
+  int camera_retries = 5;  ///< captures in a row that may fail with a DeviceError
   double min_step_fitness = 0.3;
   double tip_max_tilt_deg = 10.0;
   double tip_max_height_change = 0.004;

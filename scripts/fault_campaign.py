@@ -124,11 +124,14 @@ def classify(folder, row):
 
 def short(reason):
     """The stop reason without its figures, to group the table's reasons."""
+    last = "no support change succeeded (last: "
+    if reason.startswith(last):  # what the last attempt ran into says more than the headline
+        return "no support change succeeded, last: " + short(reason[len(last):]).rstrip(")")
     text = reason.split(" (")[0].split("; ")[0]
     for prefix in ("stopped in loop 1: ", "stopped in loop 2: ", "stopped in loop 3: "):
         if text.startswith(prefix):
             text = "stopped: " + text[len(prefix):]
-    return text[:110]
+    return text[:200]
 
 
 def table(folder):

@@ -41,8 +41,8 @@ class FaultyArm final : public Arm {
         .range(0.0, 0.3).elements(2);
     s.reals("nudge_turn_deg", {10.0, 30.0}, "deg", "smallest and largest turn of a nudge, either way")
         .range(0.0, 180.0).elements(2);
-    s.real("drop_rate", 0.0, "", "share of support changes whose grasp drops the object on the way up (the arm "
-                                 "senses the lost load and reports a slipped grasp)").range(0.0, 1.0);
+    s.real("drop_rate", 0.0, "", "share of grasped support changes (not tips) whose grasp drops the object on the "
+                                 "way up (the arm senses the lost load and reports a slipped grasp)").range(0.0, 1.0);
     s.reals("drop_height", {0.04, 0.12}, "m", "lowest and highest fall of a dropped object").range(0.0, 0.5).elements(2);
     s.real("wrong_side_rate", 0.0, "", "share of support changes that end with the object on a neighbouring side "
                                        "(the arm reports the change done)").range(0.0, 1.0);
@@ -123,7 +123,9 @@ class FaultyArm final : public Arm {
     const double kind = draw(seed_, call, kChangeKind);
     ObjectDisturbance* world = inner_->disturbance();
     ActionResult result;
-    if (kind < drop_ && world != nullptr) {
+    // A tip is a push, not a grasp: it has nothing to drop.
+    const bool grasped = !action.task.tip;
+    if (grasped && kind < drop_ && world != nullptr) {
       const double height = drop_height_[0] + (drop_height_[1] - drop_height_[0]) * draw(seed_, call, kChangeKind, 1);
       const double tumble = (2.0 * draw(seed_, call, kChangeKind, 2) - 1.0) * M_PI;
       const double axis = draw(seed_, call, kChangeKind, 3) * M_PI;
@@ -132,7 +134,8 @@ class FaultyArm final : public Arm {
                                          ",\"tumble_deg\":" + number(tumble / kDeg));
       result = {false, "grasp slipped: the held load fell to 0 N while lifting", 0.0, Pose3::Identity()};
     } else {
-      if (kind < drop_) log_.write(call, "grasp_drop", "\"applied\":false,\"why\":\"the arm offers no ObjectDisturbance\"");
+      if (grasped && kind < drop_)
+        log_.write(call, "grasp_drop", "\"applied\":false,\"why\":\"the arm offers no ObjectDisturbance\"");
       result = inner_->changeSupport(action);
       if (result.success && kind >= drop_ && kind < drop_ + wrong_side_) {
         if (world != nullptr) {

@@ -217,6 +217,19 @@ TEST(FaultyArm, ADroppedGraspIsReportedAsASlippedGraspAndTheObjectFell) {
   EXPECT_EQ(count(faultsLog(sim), "\"fault\":\"grasp_drop\""), 1);
 }
 
+TEST(FaultyArm, ATipIsAPushAndDropsNothing) {
+  SimHost sim(faultyArm("drop_rate: 1"));
+  SupportChangeAction action;
+  action.task.approach = ObbSide::PosX;
+  action.task.support = ObbSide::NegX;
+  action.task.tip = true;
+  action.obb.T_W_B = sim.truth().objectPose();
+  action.obb.extents = Eigen::Vector3d(0.128, 0.257, 0.119);
+  const ActionResult result = sim.arm().changeSupport(action);
+  EXPECT_EQ(result.message.find("grasp slipped"), std::string::npos) << result.message;
+  EXPECT_EQ(count(faultsLog(sim), "grasp_drop"), 0);
+}
+
 TEST(FaultyArm, TheDisturbanceItUsesForAWrongSideTurnsTheObjectOntoANeighbouringSide) {
   SimHost sim(faultyArm(""));
   ObjectDisturbance* world = sim.arm().disturbance();

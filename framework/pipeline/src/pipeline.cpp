@@ -726,12 +726,18 @@ class Pipeline::Impl {
         done.call_s = seconds(change_start);
         observer_->onAction(done);
       }
-      if (!last.success) {
-        writeVerdict(record.loop, "support change " + c.factors.task.name(), last, "arm failed", "");
-        log_.warn("support change " + c.factors.task.name() + " failed: " + last.message + "; trying the next task");
-        continue;
+      const std::string task = "support change " + c.factors.task.name();
+      const bool arm_failed = !last.success;
+      if (arm_failed) {
+        // The camera, not the arm, says where the object is after a failed
+        // call: a grasp that dropped it or a call that broke off mid-motion
+        // moves it (fault campaign, grasp_drop), so the next task is planned
+        // on the object where it now stands.
+        writeVerdict(record.loop, task, last, "arm failed", "");
+        log_.warn(task + " failed: " + last.message + "; the camera looks where the object stands");
+        last.intended_motion_W = Pose3::Identity();
       }
-      Capture view = captureAfter("support change " + c.factors.task.name(), last, record.loop, std::nullopt);
+      Capture view = captureAfter(task, last, record.loop, std::nullopt);
       checks::Stance stance = [&] {
         const PhaseTimer timer(phases_, "stance_check");
         return checks::recogniseStance(s_, *p_.registration, model_M_, T_W_M, obb, c.factors.task, last, view.rgbd,
@@ -740,12 +746,23 @@ class Pipeline::Impl {
       stance.verdict.loop = record.loop;
       outputs_.writeVerdict(stance.verdict);
       const std::string& verdict = stance.verdict.verdict;
+      if (arm_failed && verdict == "unrecognised") {
+        log_.warn(task + ": after the failed call " + stance.verdict.note + "; trying the next task on the last OBB");
+        continue;
+      }
       if (verdict == "ok" || verdict == "landed on another side") {
-        (verdict == "ok" ? log_.info("support change done: " + last.message + "; the camera sees " + stance.verdict.note)
-                         : log_.warn("support change " + c.factors.task.name() + " done, but the camera sees " +
-                                     stance.verdict.note));
+        if (arm_failed) {
+          log_.warn(task + " failed (" + last.message + "), but the camera sees the object on another side: " +
+                    stance.verdict.note);
+          last.success = true;
+          last.message = "the arm reported a failure (" + last.message + ")";
+        } else if (verdict == "ok") {
+          log_.info("support change done: " + last.message + "; the camera sees " + stance.verdict.note);
+        } else {
+          log_.warn(task + " done, but the camera sees " + stance.verdict.note);
+        }
         // The arm's intended motion stays the prior when ICP from it fitted; else the camera's.
-        if (!stance.as_intended || verdict != "ok") last.intended_motion_W = stance.motion_W;
+        if (arm_failed || !stance.as_intended || verdict != "ok") last.intended_motion_W = stance.motion_W;
         last.intended_motion_W = last.intended_motion_W * moved;
         record.chosen_task = c.factors.task.name();
         record.chosen_theta = c.theta;
@@ -753,13 +770,15 @@ class Pipeline::Impl {
         after_change_ = std::move(view);
         return last;
       }
-      last.success = false;
-      last.message = stance.verdict.note;
+      if (!arm_failed) {  // a failed call keeps its own message for the stop reason
+        last.success = false;
+        last.message = stance.verdict.note;
+      }
       if (verdict == "unrecognised") {
-        log_.warn("support change " + c.factors.task.name() + ": " + last.message + "; no plan from the last model fits");
+        log_.warn(task + ": " + stance.verdict.note + "; no plan from the last model fits");
         break;
       }
-      log_.warn("support change " + c.factors.task.name() + ": " + last.message + "; trying the next task where it stands");
+      log_.warn(task + ": " + stance.verdict.note + "; trying the next task where it stands");
       obb.T_W_B = stance.motion_W * obb.T_W_B;
       T_W_M = stance.motion_W * T_W_M;
       moved = stance.motion_W * moved;

@@ -128,11 +128,10 @@ class CgalPoisson final : public Mesher {
         .range(0.0, 1.0);
     // Poisson's time is its Delaunay refinement and surface mesher, both
     // driven by the input points. aom-bench-mesher on the default run's
-    // 128 k-point model (1.4 mm spacing; the truth is a 3.915 l box): 2 mm
-    // cells 5.9 s, 3 mm 3.4 s, 4 mm 1.8 s; enclosed volume 3.846, 3.837 and
-    // 3.903 l; the points' mean distance to the mesh 0.85, 0.88 and 1.07 mm
-    // (that includes the points' own noise); every face within 2 mm of a
-    // point. 4 mm halves the time and keeps the box's volume best.
+    // model, 2, 3 and 4 mm cells: 4 mm is the fastest and keeps the box's
+    // volume best, the points' mean distance to the mesh grows a little (it
+    // includes the points' own noise), every face stays within 2 mm of a
+    // point (figures in docs/performance.md, "Meshers").
     s.real("input_cell", 0.004, "m",
            "keep one point per cell of this size before reconstructing (CGAL grid_simplify_point_set); the "
            "output's resolution still follows the whole cloud's spacing; 0 keeps all")

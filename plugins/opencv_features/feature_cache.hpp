@@ -1,7 +1,7 @@
 #pragma once
 // The features of the last few frames described, kept with the inputs they
 // came from. The pipeline matches frame k-1 to k and then k to k+1, so without
-// this every frame would be described twice (ASIFT: 0.3-0.4 s a frame).
+// this every frame would be described twice (ASIFT's description is costly).
 #include <cstdint>
 #include <deque>
 #include <vector>

@@ -57,9 +57,8 @@ void OpenCvMatcher::declareSharedParameters(ParamSchema& s, std::int64_t crop_ma
   s.real("ratio", 0.75, "", "Lowe's ratio test: keep a match when its distance is below ratio x the second best")
       .range(0.1, 1.0);
   s.flag("cross_check", false, "keep only matches that are also the best match from the current frame back");
-  // 32 instead of 64 saves little (aom-bench-perception, ASIFT at max_tilt 3
-  // on one core: 120 -> 102 ms a pair, 178 -> 184 inliers) and cost the
-  // robustness seed 10 F at 3 mm 0.950 -> 0.935.
+  // 32 instead of 64 saves little (aom-bench-perception, ASIFT at max_tilt 3)
+  // and costs robustness seed 10 F-score at 3 mm.
   if (float_descriptors)
     s.integer("flann_checks", 64, "", "FLANN kd-tree leaves searched per descriptor (more: slower, more exact)")
         .range(1, 100000);

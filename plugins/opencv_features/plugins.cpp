@@ -70,9 +70,9 @@ class AsiftMatcher final : public OpenCvMatcher {
 
   // Why image_scale 0.5: SIFT doubles its input before the first octave, so
   // the half-size crop is still sampled at the frame's own resolution, and
-  // each warped view costs a quarter. aom-bench-perception, milk box
-  // pairs on one core: 957 ms and 772 inliers a pair at 1.0, 202 ms and 223
-  // inliers at 0.5, rotation error 0.27 vs 0.47 deg (ICP refines either).
+  // each warped view costs a quarter, for fewer inliers and a slightly
+  // larger rotation error that ICP refines (aom-bench-perception, milk box
+  // pairs, feature plugins).
   // The default run stays within the targets at 0.5; the soup can, whose
   // only cue for the turn is its label, needs 1.0 (configs/soup_can.yaml).
   static constexpr double kAsiftImageScale = 0.5;
@@ -81,21 +81,18 @@ class AsiftMatcher final : public OpenCvMatcher {
   // Why crop_margin: ASIFT runs SIFT's whole pyramid on each of its
   // warped views (43 at max_tilt 5), and a detection mask only
   // drops keypoints afterwards, so the cost follows the image area, not the
-  // mask. Measured on the milk box frame (object pixels' box 318 x 211 px) on
-  // this project's 2-core machine, shared with other builds (so +-40 %): the
-  // whole 640 x 480 image took 1.0-1.9 s a frame (10k keypoints where depth
-  // exists, 4.9k inside the object mask); cropped to the box + 24 px it took
-  // 0.30-0.43 s for 4.5k keypoints, with the same motion estimate.
+  // mask. On the milk box frame, cropping the 640 x 480 image to the object
+  // pixels' box + 24 px takes a fraction of the time for nearly as many
+  // keypoints inside the mask and the same motion estimate (figures in
+  // docs/performance.md, aom-bench-perception).
   static ParamSchema parameters() {
     ParamSchema s;
     // Yu & Morel's 5 (tilts up to 5.66, faces up to 80 deg from the view).
     // 3 (tilts 1, 1.41, 2) halves the cost (each tilt costs about 2.5
-    // unwarped images; aom-bench-perception, milk box pairs on one core:
-    // 235 -> 116 ms, 223 -> 178 inliers, rotation error 0.47 deg either way)
-    // and the default run kept its figures (features 11.9 -> 6.8 s), but the
-    // robustness seeds lost accuracy: seed 10's per-frame error 0.39 -> 0.47
-    // deg median, F at 3 mm 0.972 -> 0.950 (0.935 with flann_checks 32), so
-    // ICP does not fully undo a poorer guess. Kept at 5; `max_tilt: 3` in a
+    // unwarped images; aom-bench-perception, milk box pairs) and the default
+    // run keeps its figures, but the robustness seeds lose accuracy (seed
+    // 10's per-frame error and F-score), so ICP does not fully undo a poorer
+    // guess. Kept at 5; `max_tilt: 3` in a
     // config is the faster variant.
     s.integer("max_tilt", kAsiftMaxTilt, "",
               "highest tilt index: tilts tilt_step^k up to k = max_tilt (5 in Yu & Morel); the highest tilt "
@@ -112,12 +109,12 @@ class AsiftMatcher final : public OpenCvMatcher {
         .range(10.0, 180.0);
     // Why the horizontal views first: turning about the table normal
     // foreshortens the faces along the image's x axis, and those 6 of the
-    // 43 views match the milk box's consecutive frames (aom-bench-perception,
-    // one core: 31 instead of 209 ms a pair, 52 instead of 223 inliers; ICP
-    // from either guess ends 0.08-0.09 deg from the truth). A pair they leave
-    // below 30 inliers is described in the other views too, which with the
-    // first ones are exactly Yu & Morel's set (tested): YCB textures need
-    // them (sugar box: 48 of 54 pairs), and the object configs set 180.
+    // 43 views match the milk box's consecutive frames at a fraction of the
+    // cost, with fewer inliers but the same ICP result (aom-bench-perception,
+    // feature plugins). A pair they leave below 30 inliers is described in
+    // the other views too, which with the first ones are exactly Yu & Morel's
+    // set (tested): YCB textures need them (the sugar box's pairs mostly do),
+    // and the object configs set 180.
     s.real("roll_span_deg", 0.0, "deg",
            "the views described first: tilt directions (rolls) within +-span/2 of the image's x axis (180: every "
            "direction at once, as Yu & Morel). Turning about the table normal foreshortens the faces along x")

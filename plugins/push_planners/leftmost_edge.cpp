@@ -13,17 +13,17 @@
 //
 // On top of the method (a real table is not endless; measured on the milk box
 // in the simulated world, tests/planning/push_planner_test.cpp):
-// - In place: each left-face push also shoves the object ~30 mm away from the
-//   camera, so after ~15 pushes it left the arm's reach. The planner keeps an
+// - In place: each left-face push also shoves the object away from the
+//   camera, so within a loop it leaves the arm's reach. The planner keeps an
 //   anchor (the footprint centre where the loop started); when the method's push
 //   would leave the object more than max_drift from it (predicted with the last
 //   push's displacement), it pushes a side of the footprint rectangle (the top
 //   face shows the sides the camera cannot see) back towards the anchor, near
 //   the end that turns the object the same way: the correction turns it too,
 //   and with the method's push forms a couple.
-// - Lever: a short left face (the box's 128 mm end) turned it 3.5 deg a push
-//   and shoved it 45 mm; with min_lever_ratio the long side next to it is
-//   pushed instead, near its end at the left face (~11 deg a push).
+// - Lever: a short left face (the box's 128 mm end) turns it little a push
+//   and shoves it far; with min_lever_ratio the long side next to it is
+//   pushed instead, near its end at the left face (a larger turn a push).
 // - Reach: an unreachable push is replaced by the nearest reachable variant
 //   (other insets and heights on the same face, then the footprint's other sides).
 #include <algorithm>
@@ -441,9 +441,9 @@ class LeftmostEdge final : public PushPlanner {
     return plan;
   }
 
-  /// Measured on the milk box: pushed 20 mm from its edge, the 257 mm side turns
-  /// it ~11 deg a push and moves it ~30 mm, the 128 mm side ~3.5 deg and ~45 mm.
-  /// So when the left face's lever is short against another side's that turns
+  /// On the milk box, pushed 20 mm from its edge, the 257 mm side turns it
+  /// about three times as far a push as the 128 mm side and moves it less
+  /// (figures in docs/performance.md, "Push planner"). So when the left face's lever is short against another side's that turns
   /// the object the same way and pushes it the same way (away from the camera,
   /// not back at it), push that side near its end at the left face. The side
   /// need not be seen: the footprint (top face) places it.

@@ -69,8 +69,8 @@ WorkCloud sanitize(const PointCloud& cloud) {
 
 // --- VoxelMap ---------------------------------------------------------------
 // Open addressing with linear probing: std::unordered_map allocates a node
-// per voxel and took 0.63 ms just to insert the keys of a 20 k-point frame
-// (4 mm voxels), as much as this whole level costs (0.8 ms). Fibonacci hashing: the top bits of the product depend on every
+// per voxel, and inserting the keys of a 20 k-point frame (4 mm voxels) cost
+// about as much as this whole level. Fibonacci hashing: the top bits of the product depend on every
 // key bit (the low ones would ignore z, and a vertical face would probe long
 // runs).
 
@@ -271,7 +271,7 @@ Eigen::Vector3f VoxelLevel::pcaNormal(std::size_t i) const {
   }
   if (count < 3.0) return Eigen::Vector3f::Zero();
   scatter -= first * first.transpose() / count;
-  // The closed-form 3x3 solver: 0.14 us against 0.33 us for the iterative one.
+  // The closed-form 3x3 solver: faster than the iterative one.
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
   solver.computeDirect(scatter);
   const Eigen::Vector3d values = solver.eigenvalues();

@@ -59,9 +59,9 @@ class VoxelMap {
 /// the input point nearest the mean), plus each voxel's scatter matrix about
 /// its mean. Normals then come from PCA over a voxel's 3 x 3 x 3
 /// neighbourhood with no nearest-neighbour search: 27 hash look-ups instead
-/// of a 10-NN query. Measured on the 4 mm level of a milk-box frame: 0.78 us
-/// a normal, against 1.5 us for 10-NN PCA with the own kd-tree and 4.0 us
-/// for pcl::NormalEstimation (k = 10, its kd-tree included). Voxels appear in the order
+/// of a 10-NN query: on the 4 mm level of a milk-box frame faster than 10-NN
+/// PCA with the own kd-tree and than pcl::NormalEstimation (k = 10, its
+/// kd-tree included). Voxels appear in the order
 /// their first point appears, so everything is deterministic.
 class VoxelLevel {
  public:
@@ -72,8 +72,8 @@ class VoxelLevel {
   VoxelLevel(const VoxelLevel& finer, float voxel) { assign(finer, voxel); }
   /// Rebuild in place, reusing this level's memory. Fresh arrays of a 7 k
   /// voxel level are mapped and unmapped by malloc on every call; the page
-  /// faults made a 4 mm level of a 20 k-point frame cost 2.7 ms instead of
-  /// 0.8 ms, so the ICP plugin keeps its levels between calls.
+  /// faults cost a 4 mm level of a 20 k-point frame several times its own
+  /// work, so the ICP plugin keeps its levels between calls.
   void assign(const WorkCloud& cloud, float voxel);
   void assign(const VoxelLevel& finer, float voxel);
 

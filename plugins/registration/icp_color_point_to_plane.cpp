@@ -38,7 +38,7 @@ struct LevelClouds {
 };
 
 /// Voxel levels of a cloud, coarse to fine, rebuilt in place; each coarser
-/// one is made from the next finer (0.2 ms instead of 0.5 ms from the points).
+/// one is made from the next finer (faster than from the points).
 void buildPyramid(const WorkCloud& cloud, const std::vector<Level>& levels, std::vector<VoxelLevel>& out) {
   out.resize(levels.size());
   const std::size_t finest = levels.size() - 1;
@@ -124,7 +124,7 @@ std::int32_t pairFor(const LevelClouds& c, std::size_t i, const Eigen::Vector3f&
   const WorkCloud& target = c.target->points();
   if (nearest < 0 || !rules.use_color || !rules.color_guided || !c.source.hasColor() || !target.hasColor()) return nearest;
   // A nearest voxel of about the same colour is kept: searching its
-  // neighbourhood would rarely change the pair (18.8 -> 17.6 ms per
+  // neighbourhood would rarely change the pair (a little faster per
   // alignment of the push loop, same errors).
   const float sigma2 = float(rules.color_sigma * rules.color_sigma);
   if (colorDistance2(c.source.color[i], target.color[std::size_t(nearest)]) < 0.25f * sigma2) return nearest;

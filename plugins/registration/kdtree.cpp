@@ -7,8 +7,8 @@
 namespace aom::registration {
 namespace {
 
-// 8 points per leaf: 1-NN 0.25 us/query on the 4 mm milk-box level, 0.28 us
-// with 4 (a deeper descent), 0.25 us with 16.
+// 8 points per leaf: for 1-NN queries on the 4 mm milk-box level 4 is slower
+// (a deeper descent) and 16 no faster.
 constexpr std::int32_t kLeafSize = 8;
 constexpr int kStackSize = 64;  // deeper than any tree of < 2^60 points
 

@@ -2,12 +2,10 @@
 // A small static 3-D kd-tree for the nearest-neighbour queries of ICP: one
 // nearest point within a radius, and the k nearest points.
 //
-// Why not pcl::KdTreeFLANN: measured on a milk-box frame of the push loop
-// (one core, -O2, the 7 107 points of its 4 mm voxel level, 2 000 queries
-// 1.3 mm off the surface, throwaway program against PCL 1.13):
-//   1-NN within 1 cm   own 0.26 us/query   KdTreeFLANN 2.9 us/query (11x)
-//   10-NN              own 1.3 us/query    KdTreeFLANN 3.8 us/query (2.9x)
-//   build              own 0.93 ms         KdTreeFLANN 0.65 ms
+// Why not pcl::KdTreeFLANN: on a milk-box frame of the push loop (its 4 mm
+// voxel level, queries just off the surface, a throwaway program against
+// PCL 1.13; figures in docs/performance.md) this tree answers 1-NN and 10-NN
+// queries several times faster, while FLANN builds its tree a little faster.
 // ICP makes ~30 000 1-NN queries per alignment, so the query cost is what
 // counts. FLANN's is dominated by its result containers and the wrapper's
 // std::vector resizes; here points sit in leaf order in one array and

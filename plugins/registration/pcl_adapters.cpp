@@ -1,7 +1,7 @@
 // pcl_icp and pcl_gicp: thin adapters over PCL's IterativeClosestPoint
 // (point to point) and GeneralizedIterativeClosestPoint, parameters passed
 // through. The only translation unit of this library that includes PCL
-// (its registration headers take ~30 s to compile). PCL reports a pose and a
+// (its registration headers are slow to compile). PCL reports a pose and a
 // converged flag; correspondences, fitness, RMSE and the information matrix
 // come from the same evaluation as the other plugins (icp_math), so a loop
 // optimiser sees every plugin alike.

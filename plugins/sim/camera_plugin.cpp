@@ -22,7 +22,7 @@ inline double fastAcos(double x) {
   return std::sqrt(1.0 - x) * (1.5707288 + x * (-0.2121144 + x * (0.0742610 - 0.0187293 * x)));
 }
 
-/// Round half up for values above -1e6; std::lround was 5 % of a frame.
+/// Round half up for values above -1e6; std::lround is a noticeable share of a frame.
 inline int roundToInt(double x) { return int(x + 1e6 + 0.5) - 1000000; }
 
 /// Camera pose looking at `target` from `distance`, `elevation` above the

@@ -77,7 +77,7 @@ class FastNormal {
   void seek(std::uint64_t position) { stream_.state = position; }
 
  private:
-  static constexpr int kBits = 16;  // 256 KB: stays in cache (a 4 MB table cost 40 ms a frame in misses)
+  static constexpr int kBits = 16;  // 256 KB: stays in cache (a 4 MB table costs a frame dearly in misses)
   std::uint64_t next() { return stream_.next(); }
   SplitMix64 stream_;
   std::vector<float> table_;

@@ -25,7 +25,8 @@ namespace aom::sim {
 
 namespace {
 // floor without the libm call (the x86-64 baseline has no SSE4.1 round): the
-// camera samples a texture for every pixel, and this halved the cost.
+// camera samples a texture for every pixel, and the libm call is a large
+// share of that cost.
 inline double fastFloor(double x) {
   const double truncated = double(static_cast<long long>(x));
   return truncated > x ? truncated - 1.0 : truncated;

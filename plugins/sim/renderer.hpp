@@ -36,7 +36,8 @@ class Renderer {
   Hit cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) const;
 
   /// Sixteen coherent rays from one origin (a 4 x 4 pixel tile) in one Embree
-  /// packet: 3-4x faster than sixteen single rays on AVX-512. Unit directions;
+  /// packet: several times faster than sixteen single rays on AVX-512
+  /// (aom-bench-world). Unit directions;
   /// `count` (<= 16) rays are used.
   static constexpr int kPacket = 16;
   void castPacket(const Eigen::Vector3d& origin, const Eigen::Vector3f* directions, int count, Hit* hits) const;

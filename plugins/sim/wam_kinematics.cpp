@@ -69,17 +69,14 @@ constexpr int kHaltonSeeds = 24;      // fixed restart seeds after `seed` and ho
 
 // ChainIkSolverPos_LMA was chosen over ChainIkSolverPos_NR_JL: NR_JL clamps
 // every Newton step at the limits and then often stalls against a stop.
-// One attempt from home() to FK poses of 2000 random in-limit joint vectors:
-// NR_JL (pinv velocity solver, 500 iterations) converged for 65 % in 3.2 ms
-// per call; LMA converged for all in 0.13 ms, 67 % of them inside the limits.
+// One attempt from home() to FK poses of random in-limit joint vectors: NR_JL
+// (pinv velocity solver, 500 iterations) converges for fewer of them and is
+// far slower per call; LMA converges for all, some of them outside the limits.
 // So LMA does the search, and solutions outside the limits are wrapped by
 // 2*pi, then clamped and re-solved; the self-motion of the redundant arm
-// usually absorbs the clamp. Measured on the 2-core build machine (Release, one
-// thread): 0.09 ms from a seed 0.05 rad away, 0.36 ms on average from home()
-// to FK poses of random joint vectors (1 in 2000 not found), 0.17 ms on
-// average for table points with the tool down; a pose that passes the
-// reach pre-check but has no solution costs every restart, 2 to 10 ms.
-// The round-trip test prints its own timing.
+// usually absorbs the clamp. A pose that passes the reach pre-check but has no
+// solution costs every restart. Figures in docs/performance.md ("WAM IK");
+// the round-trip test prints its own timing.
 
 JointVector lowerVector() { return Eigen::Map<const JointVector>(kLower.data()); }
 JointVector upperVector() { return Eigen::Map<const JointVector>(kUpper.data()); }

@@ -32,8 +32,8 @@ class TableCluster final : public Segmenter {
     s.integer("min_cluster_size", 300, "points", "smaller clusters are noise").range(1, 10000000);
     s.integer("normal_neighbours", 40, "points", "pcl method: neighbours used for each normal (0: no normals)").range(0, 200);
     s.choice("method", "organised", {"organised", "pcl"},
-             "organised: connected components and windowed normals on the image grid (~10 ms a frame); pcl: "
-             "EuclideanClusterExtraction and NormalEstimation on a kd-tree (~460 ms a frame at 640 x 480)");
+             "organised: connected components and windowed normals on the image grid (fast); pcl: "
+             "EuclideanClusterExtraction and NormalEstimation on a kd-tree (far slower at 640 x 480)");
     s.integer("normal_window", 3, "px", "organised method: normals fit over a (2w+1)^2 pixel window").range(1, 10);
     return s;
   }
@@ -164,9 +164,9 @@ class TableCluster final : public Segmenter {
   }
 
   // --- organised method: the depth image's grid gives the neighbours for free.
-  // Measured on a 640 x 480 milk-box frame (18.7k object points): PCL kd-tree
-  // clustering + normals 460 ms; this 8-connected component search with 7 x 7
-  // windowed normals ~10 ms.
+  // On a 640 x 480 milk-box frame this 8-connected component search with
+  // 7 x 7 windowed normals is far faster than PCL kd-tree clustering and
+  // normals (figures in docs/performance.md, "Segmentation").
 
   Segmentation segmentOrganised(const RgbdFrame& frame, const Eigen::Vector3d& centre) {
     const Intrinsics& K = frame.intrinsics;

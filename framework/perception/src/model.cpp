@@ -80,11 +80,10 @@ PointCloud fuseVoxelGrid(const std::vector<PointCloud>& clouds, double voxel) {
 }
 
 // Own first-order moving least squares: each point onto the plane of its
-// Gaussian-weighted neighbours. PCL's MovingLeastSquares (order 1) took ~30 s
-// on a 130 k-point model here; this ~1.5 s with PCL's KdTreeFLANN for the
-// radius searches (it skips MLS's general polynomial machinery that order 1
-// does not need). aom-bench-model on the default run's 128 k-point model, 2
-// threads: KdTreeFLANN (unsorted) 0.73 s, 1.36 s of CPU; NeighbourGrid 0.35 s, 0.65 s.
+// Gaussian-weighted neighbours. PCL's MovingLeastSquares (order 1) is many
+// times slower on the default run's model: this skips MLS's general polynomial
+// machinery that order 1 does not need, and its radius searches run on
+// NeighbourGrid, which is faster than KdTreeFLANN (aom-bench-model, smoothing).
 PointCloud smoothSurface(const PointCloud& cloud, double radius, int polynomial_order, double max_normal_deg) {
   if (!(radius > 0.0) || cloud.size() < 10) return cloud;
   if (polynomial_order != 1)
@@ -134,8 +133,8 @@ PointCloud smoothSurface(const PointCloud& cloud, double radius, int polynomial_
 // point itself first, the mean of the k distances, the threshold mean +
 // std_ratio x sample deviation, keep distance <= threshold), with the
 // searches in parallel and on a grid (NeighbourGrid): PCL's filter is
-// single-threaded, and with three calls a run on 100-130 k points it was the
-// largest framework phase (merge, 2.0 s of the default run).
+// single-threaded, and with three calls a run on the fused model it is the
+// largest framework phase when run that way (framework_seconds.merge).
 // ModelFusion.StatisticalOutlierRemovalKeepsExactlyWhatPclKeeps compares the two.
 PointCloud removeStatisticalOutliers(const PointCloud& cloud, int neighbours, double std_ratio) {
   if (int(cloud.size()) <= neighbours) return cloud;
@@ -230,8 +229,8 @@ QualityFigures computeQuality(const PointCloud& cloud, int k, double radius, std
   figures.mean_knn_distance.resize(queries);
   figures.neighbours_within.resize(queries);
   // K = 100 searches for every point: the loop's largest cost after the
-  // frames themselves (about 1.3 s a loop for 62 k points on one core with
-  // PCL's kd-tree). The searches only read the grid, so they run in parallel.
+  // frames themselves (on one core with PCL's kd-tree). The searches only
+  // read the grid, so they run in parallel.
   parallelFor(queries, [&](std::size_t i) {
     thread_local std::vector<float> squared, scratch;
     const Eigen::Vector3f& p = cloud.xyz[i * query_stride];

@@ -75,9 +75,8 @@ float NeighbourGrid::cellFor(const std::vector<Eigen::Vector3f>& points, std::si
   // `count` points of a surface lie within s sqrt(count / pi); cells half
   // that wide keep them inside the 5 x 5 x 5 block around the query's cell,
   // which is 2.5 such widths across where a 3 x 3 x 3 block of cells as wide
-  // is 3: fewer candidates for the same guarantee (aom-bench-model, 20
-  // neighbours on the default run's 128 k-point model: 0.33 -> 0.27 s of CPU;
-  // 7 x 7 x 7 blocks of thirds gave 0.26-0.27 s).
+  // is 3: fewer candidates for the same guarantee (aom-bench-model, outlier
+  // removal; 7 x 7 x 7 blocks of thirds are no faster).
   return std::max(0.6f * spacing * std::sqrt(float(count) / float(M_PI)), 1e-6f);
 }
 

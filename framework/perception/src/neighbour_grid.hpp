@@ -2,9 +2,8 @@
 // Exact k-nearest-neighbour distances over a uniform grid of cells, for the
 // statistical outlier removal of a fused model. The model's points are voxel
 // centroids on its surfaces, so a few cells around a point hold its
-// neighbours. aom-bench-model on the default run's 128 k-point model: 2.1 us
-// of CPU a query for 20 neighbours against PCL's KdTreeFLANN's 3.6 us (the
-// whole filter 0.27 against 0.46 s of CPU, the same points kept).
+// neighbours, faster than PCL's KdTreeFLANN for these queries, with the same
+// points kept (aom-bench-model, statistical outlier removal).
 #include <cstddef>
 #include <cstdint>
 #include <vector>

@@ -157,11 +157,11 @@ Stance recogniseStance(const Settings& s, Registration& registration, const Poin
   if (!intended.plausible(s)) {
     // The arm's motion stands whenever it explains the view: a single view
     // fits a wrong stance nearly as well as the right one, and no one figure
-    // tells them apart (measured on the milk box and the cans: a flipped
-    // can's upside-down twin fits its new bottom at 0.99 against the truth's
-    // 0.72; a flipped one-loop box, its sides' lowest band never seen, fits
-    // the truth at 0.49-0.55 with 2-10 % seen through and its top 7 mm low,
-    // and a wrong twin at 0.81-0.92). Only when it does not is the global
+    // tells them apart (seen on the milk box and the cans: a flipped can's
+    // upside-down twin fits its new bottom better than the truth does; a
+    // flipped one-loop box, its sides' lowest band never seen, fits the truth
+    // worse than a wrong twin; figures in docs/performance.md, "The camera's
+    // stance check"). Only when it does not is the global
     // registration's best fit asked which stance the object is in.
     perception::InterLoopOptions options;
     options.min_fitness = 2.0;  // never "fits": the global step runs and returns its best fitness

@@ -131,8 +131,8 @@ void Outputs::writeStep(const StepRecord& s) const {
 Outputs::RegistrationQuality Outputs::registrationQuality(const std::vector<PointCloud>& before,
                                                           const std::vector<PointCloud>& after, std::size_t threads) {
   // Neighbours among every 8th point, asked for every 4th of those: the same
-  // histograms' shape for a quarter of the searches (4.6 s of a 35 s run's
-  // compute without the query stride).
+  // histograms' shape for a quarter of the searches (without the query
+  // stride they are a large share of the default run's compute).
   return {perception::computeQuality(merged(before, 8), 100, 0.003, 4, threads),
           perception::computeQuality(merged(after, 8), 100, 0.003, 4, threads)};
 }

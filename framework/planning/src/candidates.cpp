@@ -59,7 +59,8 @@ Feasibility pushability(const Obb& obb, ObbSide support, const CandidateSettings
                      : "")};
   // Taller than the limit but no taller than the stance just pushed round: feasible, scored down so
   // that a stance within the limit wins when there is one (the sugar box lying on its 50 mm edge,
-  // ratio 2.0, outscored lying flat by 1 % and then turned 267 deg in 60 pushes instead of 365 in 32).
+  // ratio 2.0, narrowly outscored lying flat and then turned far less in more pushes; figures in
+  // docs/performance.md, "Single runs").
   if (ratio > settings.max_height_ratio)
     return {true, settings.max_height_ratio / ratio,
             "standing on " + side + " it is " + std::to_string(ratio) + " times as tall as its footprint is narrow, " +
@@ -249,8 +250,8 @@ std::vector<CandidateEvaluation> evaluateCandidates(const PlanningScene& scene, 
   // Two changes that leave the box in orientations differing only by a turn
   // about the table normal that is a multiple of the view step see exactly the
   // same set of rays (view k of one is view k + m of the other): their hits
-  // are shared. The 17 tasks need 6 ray casts instead of 17 (153 -> ~70 ms at
-  // 3 mm in aom-bench-planning).
+  // are shared. The 17 tasks need 6 ray casts instead of 17 (timed by
+  // aom-bench-planning, evaluateCandidates).
   struct CastOrientation {
     Eigen::Matrix3d R;
     ViewHits hits;

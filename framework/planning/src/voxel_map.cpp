@@ -65,7 +65,8 @@ constexpr std::uint8_t kRank[] = {/*Unlabeled*/ 0, /*Empty*/ 3, /*Occupied*/ 4, 
 /// the highest state any ray gave it, whatever the order of the rays: each
 /// thread casts its share into its own copy of the map and the copies are
 /// merged by rank, which is exactly the serial result (VoxelMap tests compare
-/// the two). The default run's maps took 1.0 s on one thread.
+/// the two). On one thread the voxel maps are a large share of the default
+/// run's framework time (metrics.json framework_seconds.voxel_map).
 template <class Cast>
 void castRays(std::vector<std::uint8_t>& states, const std::vector<Eigen::Vector3f>& points, Cast cast) {
   constexpr std::size_t kMinRaysPerThread = 2048;

@@ -59,8 +59,8 @@ class CheckpointStore {
   /// and the host's state and the length every appended file has now; then
   /// removes the model files older than `model_in_use` (0: none), which the
   /// state no longer refers to. The bytes are encoded before this returns;
-  /// the file is written in the background, while the run goes on (the
-  /// default run's 6.5 MB a step took 25 ms on its critical path). Writes
+  /// the file is written in the background, while the run goes on (a step's
+  /// megabytes would otherwise be written on the run's critical path). Writes
   /// stay in order: each waits for the one before, and so do readState and
   /// remove. A failed write is thrown by the next call, or by waitForWrites.
   /// The two states are moved in and written as they are, not concatenated.

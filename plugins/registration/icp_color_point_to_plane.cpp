@@ -217,7 +217,7 @@ class IcpColorPointToPlane final : public Registration {
     // loop); the fine level's tolerances sit at the jitter of colour-guided
     // pairs (~1e-4 rad per update), far below the error (~0.1 deg, 0.3 mm).
     // A quarter of a standard deviation: where the milk box's fine level meets
-    // the tolerances above (the default run's levels end at 0.15-0.5).
+    // the tolerances above (about where the default run's levels end).
     declareIcpSettings(s, {{0.012, 0.004}, {0.04, 0.01}, {15, 20}, 3000, 0, 2e-4, 1e-4, 0.25});
     s.flag("use_color", true, "weight and reject correspondences by colour similarity (off: geometry only)");
     s.real("color_sigma", 0.1, "", "colour distance (RGB in [0, 1], divided by sqrt 3) at which a pair's weight "

@@ -83,10 +83,11 @@ Pose3 orthonormalized(const Pose3& T);
 /// moves less than the tolerances or, with `stop_when_energy_rises`, when the
 /// mean weighted squared residual stops falling (the last update is then
 /// undone): with pairs re-matched every iteration Gauss-Newton can settle
-/// into a cycle of equal steps (colored_icp did, 0.05 deg back and forth
-/// until its iteration cap) instead of shrinking them. Not for objectives
-/// whose weights change with the pose (icp_color_point_to_plane: the mean
-/// rises while pairs are being gained and the rule stopped it 11 deg short).
+/// into a cycle of equal steps (colored_icp does, a fraction of a degree back
+/// and forth until its iteration cap) instead of shrinking them. Not for
+/// objectives whose weights change with the pose (icp_color_point_to_plane:
+/// the mean rises while pairs are being gained and the rule stops it degrees
+/// short).
 /// Both endings count as converged; reaching `max_iterations` or finding
 /// fewer than 6 terms does not.
 /// sqrt(step^T H step / (energy / weight)): the update in standard deviations

@@ -685,8 +685,8 @@ double outside(const std::vector<Eigen::Vector4d>& planes, const Eigen::Vector3d
 
 /// The points of `points` that lie furthest along 256 directions spread over
 /// the sphere (a Fibonacci lattice): the hull's shape in a few hundred points.
-/// MuJoCo 2.2 let a hull of thousands of scanned vertices sink into the table
-/// (the cracker box rested 12 deg tilted) and then blew up.
+/// MuJoCo 2.2 lets a hull of thousands of scanned vertices sink into the table
+/// (the cracker box rests tilted) and then blows up.
 std::vector<Eigen::Vector3f> supportPoints(const std::vector<Eigen::Vector3f>& points) {
   constexpr int kDirections = 256;
   std::vector<Eigen::Vector3f> extreme;
@@ -704,8 +704,8 @@ std::vector<Eigen::Vector3f> supportPoints(const std::vector<Eigen::Vector3f>& p
 
 /// Convex decompositions are approximations: the YCB `*_coacd_*` parts have
 /// 18 vertices each and stand up to 1.5 mm below the scanned bottom of the
-/// cracker box, so its bottom was a 4.7 mm bulge that it rocked on (8 deg) and
-/// toppled from after a few pushes. Each part's points become the mesh
+/// cracker box, so unrefitted its bottom is a bulge that it rocks on and
+/// topples from after a few pushes. Each part's points become the mesh
 /// vertices that belong to it: the vertices within `kShare` of the part's hull
 /// (so parts cut by a plane still touch), and each other vertex with the part
 /// it lies nearest. The hulls then follow the scanned surface; a part that

@@ -128,8 +128,8 @@ void writeBoardImage(const Board& board, const std::string& path, double pixels_
 }
 
 /// A planar board seen at an angle leaves the colour fit's tilt and distance
-/// coupled (a small pitch error trades against a translation along the view):
-/// on the simulated board 0.16 deg and 1.9 mm with exact images. The depth
+/// coupled (a small pitch error trades against a translation along the view),
+/// on the simulated board even with exact images. The depth
 /// image measures exactly those three degrees of freedom: the plane of the
 /// board, from thousands of pixels. The tilt and height come from the plane,
 /// the yaw from the colour fit, and the board's centre stays on the pixel

@@ -31,8 +31,8 @@ class SeededOpenCvRng {
 /// searched for the query rows in parallel (cv::parallel_for_). Each query's
 /// search only reads the trees, so the result is the one cv::FlannBasedMatcher
 /// gives (same trees, same checks), whatever the split: on the milk box frames
-/// (about 4.5 k ASIFT keypoints each) matching took as long as detection with
-/// one thread.
+/// (about 4.5 k ASIFT keypoints each) matching on one thread takes about as
+/// long as detection.
 std::vector<std::vector<cv::DMatch>> flannNearest(const cv::Mat& query, const cv::Mat& train, int k,
                                                   const MatchingOptions& options) {
   cv::flann::Index index;

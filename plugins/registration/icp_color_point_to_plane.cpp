@@ -38,7 +38,7 @@ struct LevelClouds {
 };
 
 /// Voxel levels of a cloud, coarse to fine, rebuilt in place; each coarser
-/// one is made from the next finer (0.2 ms instead of 0.5 ms from the points).
+/// one is made from the next finer (faster than from the points).
 void buildPyramid(const WorkCloud& cloud, const std::vector<Level>& levels, std::vector<VoxelLevel>& out) {
   out.resize(levels.size());
   const std::size_t finest = levels.size() - 1;
@@ -124,7 +124,7 @@ std::int32_t pairFor(const LevelClouds& c, std::size_t i, const Eigen::Vector3f&
   const WorkCloud& target = c.target->points();
   if (nearest < 0 || !rules.use_color || !rules.color_guided || !c.source.hasColor() || !target.hasColor()) return nearest;
   // A nearest voxel of about the same colour is kept: searching its
-  // neighbourhood would rarely change the pair (18.8 -> 17.6 ms per
+  // neighbourhood would rarely change the pair (a little faster per
   // alignment of the push loop, same errors).
   const float sigma2 = float(rules.color_sigma * rules.color_sigma);
   if (colorDistance2(c.source.color[i], target.color[std::size_t(nearest)]) < 0.25f * sigma2) return nearest;
@@ -217,7 +217,7 @@ class IcpColorPointToPlane final : public Registration {
     // loop); the fine level's tolerances sit at the jitter of colour-guided
     // pairs (~1e-4 rad per update), far below the error (~0.1 deg, 0.3 mm).
     // A quarter of a standard deviation: where the milk box's fine level meets
-    // the tolerances above (the default run's levels end at 0.15-0.5).
+    // the tolerances above (about where the default run's levels end).
     declareIcpSettings(s, {{0.012, 0.004}, {0.04, 0.01}, {15, 20}, 3000, 0, 2e-4, 1e-4, 0.25});
     s.flag("use_color", true, "weight and reject correspondences by colour similarity (off: geometry only)");
     s.real("color_sigma", 0.1, "", "colour distance (RGB in [0, 1], divided by sqrt 3) at which a pair's weight "

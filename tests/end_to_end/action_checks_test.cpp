@@ -120,5 +120,42 @@ TEST(ActionChecks, ASupportChangeThatLandsOnAnotherSideIsRecognisedAndTheModelIs
   EXPECT_GE(metrics["fscore_3mm"].get<double>(), 0.95);
 }
 
+// faulty_arm drops every grasp (drop_rate 1) from a random height: the arm
+// reports only what its load cell felt ("grasp slipped"). After each failed
+// call the camera looks where the object now stands, so the next task is
+// planned on the object where it fell, and a drop that turned it onto another
+// face is taken as the support change. Loop 1 alone models about half of the
+// box (completeness ~0.5 at 3 mm), a second loop on a wrongly judged stance
+// far less than the thresholds below.
+TEST(ActionChecks, AfterAGraspThatDroppedTheObjectTheCameraSaysWhereItStands) {
+  TempFolder folder("dropped_grasp");
+  const fs::path out = folder.path() / "run";
+  const CommandResult result =
+      runAom("run configs/faults.yaml --set arm.drop_rate=1 --set pipeline.max_loops=2 --out " + out.string());
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  std::istringstream lines(fileText(out / "verdicts.csv"));
+  std::vector<std::string> rows;
+  for (std::string line; std::getline(lines, line);) rows.push_back(line);
+  int failed = 0;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (rows[i].find(",arm failed,") == std::string::npos || rows[i].find(",support change ") == std::string::npos)
+      continue;
+    ++failed;
+    const std::string action = rows[i].substr(0, rows[i].find(",arm failed,"));
+    ASSERT_LT(i + 1, rows.size()) << "no camera verdict after " << rows[i];
+    EXPECT_EQ(rows[i + 1].rfind(action + ",", 0), 0u) << "the camera's verdict on the same action follows "
+                                                        << rows[i] << "\n" << rows[i + 1];
+    EXPECT_EQ(rows[i + 1].find(",arm failed,"), std::string::npos) << rows[i + 1];
+  }
+  EXPECT_GE(failed, 1) << fileText(out / "verdicts.csv");
+  EXPECT_NE(fileText(out / "faults.jsonl").find("\"fault\":\"grasp_drop\""), std::string::npos);
+  const nlohmann::json metrics = metricsOf(out);
+  std::cout << "loops " << metrics["loops"] << ", completeness at 3 mm " << metrics["completeness_3mm"] << ", F-score "
+            << metrics["fscore_3mm"] << ", " << metrics["stop_reason"] << "\n";
+  EXPECT_EQ(metrics["loops"].get<int>(), 2) << metrics["stop_reason"];
+  EXPECT_GE(metrics["completeness_3mm"].get<double>(), 0.7);
+  EXPECT_GE(metrics["fscore_3mm"].get<double>(), 0.7);
+}
+
 }  // namespace
 }  // namespace aom::test

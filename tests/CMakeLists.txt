@@ -240,6 +240,13 @@ if(TARGET aom_recording AND TARGET aom_replay)
   endforeach()
 endif()
 
+# The `pipeline:` section declared once: schema and typed settings agree.
+if(TARGET aom_pipeline)
+  aom_test(aom_settings_tests SOURCES unit/pipeline_settings_test.cpp)
+  target_include_directories(aom_settings_tests PRIVATE ${PROJECT_SOURCE_DIR}/framework/core/src)
+  target_link_libraries(aom_settings_tests PRIVATE aom_pipeline)
+endif()
+
 # What the fuzz targets (tests/fuzz, `make fuzz`) found in the readers, fed again.
 if(TARGET aom_pipeline AND TARGET aom_scene AND TARGET aom_report AND TARGET aom_evaluation AND TARGET aom_sim_core)
   aom_test(aom_reader_findings_tests SOURCES unit/reader_findings_test.cpp)

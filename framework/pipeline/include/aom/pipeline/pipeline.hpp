@@ -24,6 +24,7 @@
 #include <aom/stability_checker.hpp>
 #include <aom/task_scorer.hpp>
 
+#include "aom/core/pipeline_settings.hpp"
 #include "aom/pipeline/checkpoint.hpp"
 #include "aom/planning/candidates.hpp"
 #include "aom/planning/voxel_map.hpp"
@@ -35,32 +36,13 @@ class RunLog;
 
 namespace aom::pipeline {
 
-/// The `pipeline:` section (core::pipelineSchema()) as typed settings.
-struct Settings {
-  double loop_degrees = 360.0;
-  int max_pushes_per_loop = 60;
-  int max_failed_pushes = 3;
-  int camera_retries = 5;  ///< captures in a row that may fail with a DeviceError
-  double min_step_fitness = 0.3;
-  double tip_max_tilt_deg = 10.0;
-  double tip_max_height_change = 0.004;
-  double stance_min_fitness = 0.4;
-  double stance_max_conflict = 0.25;
-  bool planar_motion = true;
-  int non_neighbour_stride = 3;
-  double model_voxel = 0.002;
-  double model_smoothing_radius = 0.006;
-  double model_smoothing_max_normal_deg = 180.0;
-  std::string model_merge_outlier_filter = "global";  ///< "global" (removeStatisticalOutliers) or "local" (removeLocalOutliers)
-  double inter_loop_min_fitness = 0.6;
-  bool inter_loop_table_contact = true;
-  double inter_loop_table_tolerance = 0.0015;
-  std::string obb_method = "upright";
-  planning::VoxelMapSettings map;
-  double expected_push_deg = 15.0;
-  planning::CandidateSettings candidates;
-  planning::TerminationSettings termination;
-  int max_support_change_attempts = 3;
+/// The `pipeline:` section (core::PipelineSettings, each key declared once in
+/// core/pipeline_settings.cpp) and the planning library's settings made from
+/// it; planning's own struct defaults never reach a run.
+struct Settings : core::PipelineSettings {
+  planning::VoxelMapSettings map;             ///< map_voxel, map_margin, map_carve_margin, map_max_mb
+  planning::CandidateSettings candidates;     ///< expected_push_deg, min_push_width, max_height_ratio, tip_friction
+  planning::TerminationSettings termination;  ///< min_ocplane_voxels, complete_ocplane_fraction, max_loops
 };
 Settings settingsFrom(const Params& pipeline_section);
 

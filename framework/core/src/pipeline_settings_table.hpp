@@ -41,7 +41,7 @@ void declareSettings(Declare& d) {
          "... and may put at most this share of the model where the camera sees through (a model point more "
          "than 1 cm in front of the measured depth)")
       .range(0.0, 1.0);
-  d.flag("planar_motion", &S::planar_motion, true,
+  d.flag("planar_motion", &S::planar_motion, false,
          "a push slides the object on the face it stands on: after the loop optimiser each frame's pose in its "
          "loop is projected onto a turn about the table normal and a shift along the table (depth noise on a "
          "small object otherwise tilts frames by a degree or two); a push that tips the object is caught before");

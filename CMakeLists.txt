@@ -38,6 +38,8 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
 # them relative to its own location (bin/../lib/aom/plugins).
 set(AOM_PLUGIN_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib/aom/plugins)
 set(AOM_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/aom/plugins)
+# Where the CMake package (find_package(aom)) is installed: the SDK and the support libraries.
+set(AOM_CMAKE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/aom)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
@@ -89,6 +91,7 @@ if(AOM_FUZZ)
   return()
 endif()
 include(sdk/cmake/aomPlugin.cmake)
+add_subdirectory(support)
 add_subdirectory(framework)
 add_subdirectory(plugins)
 

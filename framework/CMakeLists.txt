@@ -33,7 +33,6 @@ add_subdirectory(planning)
 add_subdirectory(evaluation)
 add_subdirectory(report)
 add_subdirectory(sweep)
-add_subdirectory(recording)
 add_subdirectory(calibration)
 add_subdirectory(scene)
 if(TARGET aom_planning AND TARGET aom_evaluation AND TARGET aom_perception)
@@ -59,7 +58,7 @@ add_executable(aom
   app/first_frame_view.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_config.cpp)
 target_include_directories(aom PRIVATE app)
-target_link_libraries(aom PRIVATE aom::framework aom_sweep aom_recording aom_pipeline aom_evaluation aom_report aom_scene nlohmann_json::nlohmann_json CLI11::CLI11 opencv_core opencv_imgproc opencv_imgcodecs)
+target_link_libraries(aom PRIVATE aom::framework aom_sweep aom::recording aom_pipeline aom_evaluation aom_report aom_scene nlohmann_json::nlohmann_json CLI11::CLI11 opencv_core opencv_imgproc opencv_imgcodecs)
 # aom calibrate: only when OpenCV's aruco module (libopencv-contrib-dev) is there.
 if(TARGET aom_calibration)
   target_sources(aom PRIVATE app/calibrate_command.cpp)

@@ -13,7 +13,6 @@ target_link_libraries(aom_sdk INTERFACE Eigen3::Eigen Threads::Threads)
 target_compile_features(aom_sdk INTERFACE cxx_std_17)
 
 include(CMakePackageConfigHelpers)
-set(AOM_CMAKE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/aom)
 
 install(DIRECTORY include/aom DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT sdk)
 install(TARGETS aom_sdk EXPORT aomTargets COMPONENT sdk)

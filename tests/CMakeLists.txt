@@ -81,6 +81,11 @@ set_tests_properties(sdk.install_and_build_example_out_of_tree PROPERTIES TIMEOU
 add_test(NAME sdk.headers_are_light
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/check_sdk_includes.sh ${PROJECT_SOURCE_DIR}/sdk/include)
 
+# Plugins include only their own folder's headers, installed headers (sdk/,
+# support/) and system headers: what an out-of-tree plugin can include too.
+add_test(NAME sdk.plugins_include_only_installed_headers
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/check_plugin_includes.sh ${PROJECT_SOURCE_DIR})
+
 if(AOM_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
@@ -208,7 +213,7 @@ if(TARGET aom_recording AND TARGET aom_replay)
   if(TARGET aom_calibration AND TARGET aom_sim_core)
     list(APPEND hardware_test_sources hardware/sheet_calibration_test.cpp)
   endif()
-  if(TARGET aom_depth_sensor_core)
+  if(TARGET aom_depth_camera)
     list(APPEND hardware_test_sources hardware/depth_sensor_test.cpp)
   endif()
   aom_test(aom_hardware_tests DEPENDS aom aom_replay aom_fixtures SOURCES ${hardware_test_sources})
@@ -218,8 +223,8 @@ if(TARGET aom_recording AND TARGET aom_replay)
   if(TARGET aom_calibration AND TARGET aom_sim_core)
     target_link_libraries(aom_hardware_tests PRIVATE aom_sim_core)
   endif()
-  if(TARGET aom_depth_sensor_core)
-    target_link_libraries(aom_hardware_tests PRIVATE aom_depth_sensor_core)
+  if(TARGET aom_depth_camera)
+    target_link_libraries(aom_hardware_tests PRIVATE aom_depth_camera)
   endif()
   foreach(plugin_target aom_kinect aom_openni2)
     if(TARGET ${plugin_target})

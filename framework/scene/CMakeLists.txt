@@ -20,7 +20,7 @@ target_include_directories(aom_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(aom_scene SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(aom_scene PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(aom_scene PUBLIC aom::sdk
-  PRIVATE aom_recording ${PCL_LIBRARIES} opencv_core opencv_imgproc opencv_imgcodecs yaml-cpp)
+  PRIVATE aom::recording ${PCL_LIBRARIES} opencv_core opencv_imgproc opencv_imgcodecs yaml-cpp)
 set_target_properties(aom_scene PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # PCL's Eigen code trips GCC 12's -Warray-bounds with false positives.
 target_compile_options(aom_scene PRIVATE -Wno-array-bounds)

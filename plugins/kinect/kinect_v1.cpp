@@ -18,15 +18,10 @@
 #include <optional>
 #include <thread>
 
-#include <aom/camera.hpp>
+#include <aom/depth_camera/depth_camera.hpp>
 
-#include "camera_common.hpp"
-#include "depth_sensor.hpp"
-
-namespace aom::sensors {
+namespace aom::kinect {
 namespace {
-
-using Clock = std::chrono::steady_clock;
 
 /// The device side: libfreenect's event loop on its own thread, the latest
 /// depth and video buffers copied out of its callbacks.
@@ -159,7 +154,7 @@ Pose3 poseFrom(const std::vector<double>& v) {
   return pose;
 }
 
-class KinectV1 final : public Camera {
+class KinectV1 final : public depth_camera::DepthCamera {
  public:
   static constexpr const char* kSummary = "Microsoft Kinect v1 through libfreenect: 640 x 480 RGB, depth registered to it";
 
@@ -179,89 +174,61 @@ class KinectV1 final : public Camera {
     s.reals("ir_to_rgb", {0.019985, -0.000744, -0.010917, 0.0, 0.0, 0.0}, "m, m, m, deg, deg, deg",
             "depth: raw only: the IR camera's pose in the RGB camera's frame (p_rgb = R p_ir + t), x y z roll pitch yaw")
         .elements(6);
-    declarePoseFile(s);
-    s.path("raw_dump", "", "a folder in libfreenect's fakenect layout (INDEX.txt, d-*.pgm, r-*.ppm) read instead of "
-                           "a device; frames repeat after the last")
-        .mustExist();
-    s.choice("dump_byte_order", "little", {"little", "big"},
-             "16-bit PGM samples of raw_dump: little-endian as fakenect-record writes them, or big as the PGM standard");
-    s.real("timeout_s", 2.0, "s", "longest wait for a depth and colour frame from the device").range(0.05, 60);
+    declareSharedParams(
+        s, {"a folder in libfreenect's fakenect layout (INDEX.txt, d-*.pgm, r-*.ppm) read instead of a device; frames "
+            "repeat after the last",
+            "16-bit PGM samples of raw_dump: little-endian as fakenect-record writes them, or big as the PGM standard",
+            "longest wait for a depth and colour frame from the device"});
     return s;
   }
 
  protected:
-  void onConfigure(const Params& params, Context& context) override {
-    (void)context;
+  Intrinsics onConfigureDevice(const Params& params, const depth_camera::RawDump::Frame* first_dump_frame) override {
     registered_ = params.text("depth") == "registered";
-    K_.width = 640;
-    K_.height = 480;
-    K_.fx = params.real("fx"), K_.fy = params.real("fy"), K_.cx = params.real("cx"), K_.cy = params.real("cy");
+    Intrinsics K;
+    K.width = 640;
+    K.height = 480;
+    K.fx = params.real("fx"), K.fy = params.real("fy"), K.cx = params.real("cx"), K.cy = params.real("cy");
     const auto& ir = params.reals("ir_intrinsics");
-    K_ir_ = K_;
+    K_ir_ = K;
     K_ir_.fx = ir[0], K_ir_.fy = ir[1], K_ir_.cx = ir[2], K_ir_.cy = ir[3];
     T_rgb_ir_ = poseFrom(params.reals("ir_to_rgb"));
-    T_W_C_ = readPoseFile(params.text("pose_file"), log());
-    timeout_s_ = params.real("timeout_s");
-    little_endian_ = params.text("dump_byte_order") == "little";
-    start_ = Clock::now();
-    if (!params.text("raw_dump").empty()) {
-      try {
-        dump_.emplace(params.text("raw_dump"));
-        const RawDump::Frame first = dump_->frame(0, little_endian_);
-        K_.width = K_ir_.width = first.depth.width;
-        K_.height = K_ir_.height = first.depth.height;
-      } catch (const Error& error) {
-        throw ConfigError("raw_dump", error.what());
-      }
-      if (K_.cx >= K_.width || K_.cy >= K_.height)
-        throw ConfigError("cx", "the principal point (" + std::to_string(K_.cx) + ", " + std::to_string(K_.cy) +
-                                    ") lies outside the dump's " + std::to_string(K_.width) + " x " +
-                                    std::to_string(K_.height) + " images; give its intrinsics (fx, fy, cx, cy)");
-      log().info("kinect_v1: replaying the raw dump " + dump_->folder() + " (" + std::to_string(dump_->size()) +
+    if (first_dump_frame != nullptr) {
+      K.width = K_ir_.width = first_dump_frame->depth.width;
+      K.height = K_ir_.height = first_dump_frame->depth.height;
+      if (K.cx >= K.width || K.cy >= K.height)
+        throw ConfigError("cx", "the principal point (" + std::to_string(K.cx) + ", " + std::to_string(K.cy) +
+                                    ") lies outside the dump's " + std::to_string(K.width) + " x " +
+                                    std::to_string(K.height) + " images; give its intrinsics (fx, fy, cx, cy)");
+      log().info("kinect_v1: replaying the raw dump " + rawDump()->folder() + " (" + std::to_string(rawDump()->size()) +
                  " frames) instead of a device");
-      return;
+      return K;
     }
     device_ = std::make_unique<FreenectDevice>(params.text("serial"), registered_);
     log().info(std::string("kinect_v1: streaming 640 x 480 RGB and ") + (registered_ ? "registered" : "11-bit") + " depth");
+    return K;
   }
 
-  Intrinsics doIntrinsics() const override { return K_; }
-  void onSaveState(StateWriter& out) const override { out.put(std::uint64_t(next_dump_frame_)); }
-  void onRestoreState(StateReader& in) override { next_dump_frame_ = std::size_t(in.read<std::uint64_t>()); }
-
-  RgbdFrame doCapture() override {
-    RgbdFrame frame;
-    frame.intrinsics = K_;
-    frame.T_W_C = T_W_C_;
+  void captureFromDevice(RgbdFrame& frame) override {
     std::vector<std::uint16_t> depth;
-    if (dump_) {
-      const RawDump::Frame raw = dump_->frame(next_dump_frame_++, little_endian_);
-      depth = raw.depth.samples;
-      frame.rgb.assign(raw.rgb.samples.begin(), raw.rgb.samples.end());
-      frame.stamp = raw.stamp;
-    } else {
-      device_->next(depth, frame.rgb, timeout_s_);
-      frame.stamp = std::chrono::duration<double>(Clock::now() - start_).count();
-    }
-    frame.depth = convert(depth);
-    return frame;
+    device_->next(depth, frame.rgb, timeoutSeconds());
+    frame.stamp = secondsSinceStart();
+    frame.depth = toMetres(depth);
+  }
+
+  std::vector<float> dumpDepthToMetres(const std::vector<std::uint16_t>& samples) const override {
+    return toMetres(samples);
   }
 
  private:
-  std::vector<float> convert(const std::vector<std::uint16_t>& depth) const {
-    if (registered_) return depthUnitsToMetres(depth.data(), depth.size(), 0.001, kKinectMmMax);
-    return registerDepth(kinectRawToMetres(depth.data(), depth.size()), K_ir_, K_, T_rgb_ir_);
+  std::vector<float> toMetres(const std::vector<std::uint16_t>& depth) const {
+    if (registered_) return depth_camera::depthUnitsToMetres(depth.data(), depth.size(), 0.001, depth_camera::kKinectMmMax);
+    return depth_camera::registerDepth(depth_camera::kinectRawToMetres(depth.data(), depth.size()), K_ir_, intrinsics(), T_rgb_ir_);
   }
 
   bool registered_ = true;
-  Intrinsics K_, K_ir_;
+  Intrinsics K_ir_;
   Pose3 T_rgb_ir_ = Pose3::Identity();  ///< IR camera coordinates to RGB camera coordinates (ir_to_rgb)
-  Pose3 T_W_C_ = Pose3::Identity();
-  double timeout_s_ = 2.0;
-  bool little_endian_ = true;
-  Clock::time_point start_;
-  std::optional<RawDump> dump_;
-  std::size_t next_dump_frame_ = 0;
   std::unique_ptr<FreenectDevice> device_;
 };
 
@@ -269,4 +236,4 @@ class KinectV1 final : public Camera {
 
 AOM_PLUGIN(camera, KinectV1, "kinect_v1")
 
-}  // namespace aom::sensors
+}  // namespace aom::kinect

@@ -5,19 +5,13 @@
 // back as a device); raw_dump reads a fakenect-layout folder with depth in mm.
 #include <OpenNI.h>
 
-#include <chrono>
 #include <memory>
 #include <optional>
 
-#include <aom/camera.hpp>
+#include <aom/depth_camera/depth_camera.hpp>
 
-#include "camera_common.hpp"
-#include "depth_sensor.hpp"
-
-namespace aom::sensors {
+namespace aom::openni2 {
 namespace {
-
-using Clock = std::chrono::steady_clock;
 
 std::string openniError() {
   const char* text = openni::OpenNI::getExtendedError();
@@ -79,10 +73,10 @@ class OpenNiDevice {
                         std::to_string(depth_frame.getHeight()) + " and colour " + std::to_string(width) + " x " +
                         std::to_string(height) + " differ; the device did not register them");
     const double unit = depth_frame.getVideoMode().getPixelFormat() == openni::PIXEL_FORMAT_DEPTH_100_UM ? 1e-4 : 1e-3;
-    const std::vector<std::uint16_t> values =
-        packDepth(static_cast<const std::uint16_t*>(depth_frame.getData()), width, height, std::size_t(depth_frame.getStrideInBytes()));
-    depth = depthUnitsToMetres(values.data(), values.size(), unit, 65535);
-    rgb = packRgb(static_cast<const std::uint8_t*>(colour_frame.getData()), width, height,
+    const std::vector<std::uint16_t> values = depth_camera::packDepth(
+        static_cast<const std::uint16_t*>(depth_frame.getData()), width, height, std::size_t(depth_frame.getStrideInBytes()));
+    depth = depth_camera::depthUnitsToMetres(values.data(), values.size(), unit, 65535);
+    rgb = depth_camera::packRgb(static_cast<const std::uint8_t*>(colour_frame.getData()), width, height,
                   std::size_t(colour_frame.getStrideInBytes()), false);
   }
 
@@ -151,7 +145,7 @@ class OpenNiDevice {
   std::string name_ = "the device";
 };
 
-class OpenNi2Camera final : public Camera {
+class OpenNi2Camera final : public depth_camera::DepthCamera {
  public:
   static constexpr const char* kSummary = "OpenNI2 RGB-D camera (Kinect v1, Xtion, Astra, .oni files), depth registered to colour";
 
@@ -165,76 +159,48 @@ class OpenNi2Camera final : public Camera {
     s.real("fy", 0.0, "px", "colour focal length y; 0: from the vertical field of view").range(0, 5000);
     s.real("cx", 0.0, "px", "principal point x; 0 (with fx 0): the image centre").range(0, 4096);
     s.real("cy", 0.0, "px", "principal point y; 0 (with fy 0): the image centre").range(0, 4096);
-    declarePoseFile(s);
-    s.path("raw_dump", "", "a folder in libfreenect's fakenect layout with depth in mm (d-*.pgm) and colour (r-*.ppm), "
-                           "read instead of a device; needs fx, fy, cx, cy")
-        .mustExist();
-    s.choice("dump_byte_order", "little", {"little", "big"}, "16-bit PGM samples of raw_dump: little- or big-endian");
-    s.real("timeout_s", 2.0, "s", "longest wait for a frame").range(0.05, 60);
+    declareSharedParams(s, {"a folder in libfreenect's fakenect layout with depth in mm (d-*.pgm) and colour (r-*.ppm), "
+                            "read instead of a device; needs fx, fy, cx, cy",
+                            "16-bit PGM samples of raw_dump: little- or big-endian", "longest wait for a frame"});
     return s;
   }
 
  protected:
-  void onConfigure(const Params& params, Context& context) override {
-    (void)context;
-    T_W_C_ = readPoseFile(params.text("pose_file"), log());
-    timeout_s_ = params.real("timeout_s");
-    little_endian_ = params.text("dump_byte_order") == "little";
-    start_ = Clock::now();
-    K_.width = int(params.integer("width"));
-    K_.height = int(params.integer("height"));
+  Intrinsics onConfigureDevice(const Params& params, const depth_camera::RawDump::Frame* first_dump_frame) override {
+    Intrinsics K;
+    K.width = int(params.integer("width"));
+    K.height = int(params.integer("height"));
     const double fx = params.real("fx"), fy = params.real("fy");
-    if (!params.text("raw_dump").empty()) {
-      try {
-        dump_.emplace(params.text("raw_dump"));
-        const RawDump::Frame first = dump_->frame(0, little_endian_);
-        K_.width = first.depth.width, K_.height = first.depth.height;
-      } catch (const Error& error) {
-        throw ConfigError("raw_dump", error.what());
-      }
+    if (first_dump_frame != nullptr) {
+      K.width = first_dump_frame->depth.width, K.height = first_dump_frame->depth.height;
       if (fx <= 0 || fy <= 0) throw ConfigError("fx", "a raw dump has no fields of view: give fx, fy, cx and cy");
     } else {
-      device_ = std::make_unique<OpenNiDevice>(params.text("device"), K_.width, K_.height, int(params.integer("fps")));
-      K_ = intrinsicsFromFov(K_.width, K_.height, device_->horizontalFov(), device_->verticalFov());
+      device_ = std::make_unique<OpenNiDevice>(params.text("device"), K.width, K.height, int(params.integer("fps")));
+      K = depth_camera::intrinsicsFromFov(K.width, K.height, device_->horizontalFov(), device_->verticalFov());
     }
-    if (fx > 0) K_.fx = fx, K_.cx = params.real("cx") > 0 ? params.real("cx") : (K_.width - 1) / 2.0;
-    if (fy > 0) K_.fy = fy, K_.cy = params.real("cy") > 0 ? params.real("cy") : (K_.height - 1) / 2.0;
-    log().info("openni2: " + (dump_ ? "raw dump " + dump_->folder() : device_->name()) + ", " + std::to_string(K_.width) +
-               " x " + std::to_string(K_.height) + ", fx " + std::to_string(K_.fx) + ", fy " + std::to_string(K_.fy));
+    if (fx > 0) K.fx = fx, K.cx = params.real("cx") > 0 ? params.real("cx") : (K.width - 1) / 2.0;
+    if (fy > 0) K.fy = fy, K.cy = params.real("cy") > 0 ? params.real("cy") : (K.height - 1) / 2.0;
+    log().info("openni2: " + (rawDump() ? "raw dump " + rawDump()->folder() : device_->name()) + ", " +
+               std::to_string(K.width) + " x " + std::to_string(K.height) + ", fx " + std::to_string(K.fx) + ", fy " +
+               std::to_string(K.fy));
+    return K;
   }
 
-  Intrinsics doIntrinsics() const override { return K_; }
-  void onSaveState(StateWriter& out) const override { out.put(std::uint64_t(next_dump_frame_)); }
-  void onRestoreState(StateReader& in) override { next_dump_frame_ = std::size_t(in.read<std::uint64_t>()); }
-
-  RgbdFrame doCapture() override {
-    RgbdFrame frame;
-    frame.intrinsics = K_;
-    frame.T_W_C = T_W_C_;
-    if (dump_) {
-      const RawDump::Frame raw = dump_->frame(next_dump_frame_++, little_endian_);
-      frame.depth = depthUnitsToMetres(raw.depth.samples.data(), raw.depth.samples.size(), 1e-3, 65535);
-      frame.rgb.assign(raw.rgb.samples.begin(), raw.rgb.samples.end());
-      frame.stamp = raw.stamp;
-      return frame;
-    }
+  void captureFromDevice(RgbdFrame& frame) override {
     int width = 0, height = 0;
-    device_->next(frame.depth, frame.rgb, width, height, timeout_s_);
-    if (width != K_.width || height != K_.height)
+    device_->next(frame.depth, frame.rgb, width, height, timeoutSeconds());
+    if (width != frame.intrinsics.width || height != frame.intrinsics.height)
       throw DeviceError("openni2: the device sent " + std::to_string(width) + " x " + std::to_string(height) +
-                        " frames, not the " + std::to_string(K_.width) + " x " + std::to_string(K_.height) + " asked for");
-    frame.stamp = std::chrono::duration<double>(Clock::now() - start_).count();
-    return frame;
+                        " frames, not the " + std::to_string(frame.intrinsics.width) + " x " +
+                        std::to_string(frame.intrinsics.height) + " asked for");
+    frame.stamp = secondsSinceStart();
+  }
+
+  std::vector<float> dumpDepthToMetres(const std::vector<std::uint16_t>& samples) const override {
+    return depth_camera::depthUnitsToMetres(samples.data(), samples.size(), 1e-3, 65535);
   }
 
  private:
-  Intrinsics K_;
-  Pose3 T_W_C_ = Pose3::Identity();
-  double timeout_s_ = 2.0;
-  bool little_endian_ = true;
-  Clock::time_point start_;
-  std::optional<RawDump> dump_;
-  std::size_t next_dump_frame_ = 0;
   std::unique_ptr<OpenNiDevice> device_;
 };
 
@@ -242,4 +208,4 @@ class OpenNi2Camera final : public Camera {
 
 AOM_PLUGIN(camera, OpenNi2Camera, "openni2")
 
-}  // namespace aom::sensors
+}  // namespace aom::openni2

@@ -1,5 +1,5 @@
 // replay_camera, replay_arm, replay_world: a recording (aom run --record, TUM
-// RGB-D layout, see framework/recording) played back through the camera, arm
+// RGB-D layout, see support/recording) played back through the camera, arm
 // and world slots, so that the perception side can be re-run on identical
 // frames with no physics and no robot.
 //
@@ -31,9 +31,8 @@
 
 #include <aom/arm.hpp>
 #include <aom/camera.hpp>
+#include <aom/recording/recording.hpp>
 #include <aom/world.hpp>
-
-#include "aom/recording/recording.hpp"
 
 namespace aom::replay {
 namespace {

@@ -8,14 +8,14 @@
 
 #include <aom/camera.hpp>
 
-#include "depth_sensor.hpp"
+#include "aom/depth_camera/depth_sensor.hpp"
 #include "plugin_host.hpp"
 #include "test_support.hpp"
 
 namespace aom::test {
 namespace {
 namespace fs = std::filesystem;
-using namespace aom::sensors;
+using namespace aom::depth_camera;
 
 TEST(DepthUnits, KinectDisparityFollowsBurrusFitAndNoReturnIsNaN) {
   // 1 / z is linear in the raw value: 3.3309495161 - 0.0030711016 raw.

@@ -1,4 +1,4 @@
-// The recording format (framework/recording): depth encoding, TUM lists,
+// The recording format (support/recording): depth encoding, TUM lists,
 // camera files, actions, meshes, and a written recording read back exactly.
 #include <fstream>
 

@@ -10,7 +10,7 @@
 
 #include <aom/types.hpp>
 
-namespace aom::sensors {
+namespace aom::depth_camera {
 
 // ------------------------------------------------------------ depth units
 
@@ -86,4 +86,4 @@ class RawDump {
   std::vector<std::pair<Entry, Entry>> pairs_;  ///< depth, rgb
 };
 
-}  // namespace aom::sensors
+}  // namespace aom::depth_camera

@@ -1,4 +1,4 @@
-#include "depth_sensor.hpp"
+#include "aom/depth_camera/depth_sensor.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 
 #include <aom/errors.hpp>
 
-namespace aom::sensors {
+namespace aom::depth_camera {
 namespace fs = std::filesystem;
 namespace {
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
@@ -202,4 +202,4 @@ RawDump::Frame RawDump::frame(std::size_t i, bool little_endian) const {
   return frame;
 }
 
-}  // namespace aom::sensors
+}  // namespace aom::depth_camera

@@ -6,7 +6,7 @@ if(NOT TARGET opencv_aruco)
   message(STATUS "aom calibrate: OpenCV aruco not found (install libopencv-contrib-dev): the command is left out")
   return()
 endif()
-add_library(aom_calibration STATIC src/charuco.cpp src/sheets.cpp)
+add_library(aom_calibration STATIC src/charuco.cpp src/sheet_layout.cpp src/sheets.cpp)
 target_include_directories(aom_calibration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(aom_calibration PUBLIC aom::sdk PRIVATE opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d
                       opencv_aruco yaml-cpp)

@@ -130,37 +130,11 @@ std::vector<Decor> makeDecor(const DecorConfig& config, std::mt19937_64& rng) {
 }
 
 Decor makeLandmarkSheet(const LandmarkSheet& sheet) {
-  const Eigen::Rotation2Dd R(sheet.yaw_deg * M_PI / 180.0);
-  const double w = sheet.size.x() / 2, l = sheet.size.y() / 2;
-  const Eigen::Vector2d local[4] = {{-w, -l}, {w, -l}, {w, l}, {-w, l}};
-  std::array<Eigen::Vector3d, 4> corners;
-  for (int i = 0; i < 4; ++i) {
-    const Eigen::Vector2d p = sheet.centre + R * local[i];
-    corners[i] = {p.x(), p.y(), sheet.height};
-  }
-  return {quad(corners, 1, 1), nullptr, {245, 245, 242}};
+  return {quad(rectangleCorners(sheet.centre, sheet.yaw_deg, sheet.size, sheet.height), 1, 1), nullptr, {245, 245, 242}};
 }
 
-const std::vector<std::string>& boardDictionaries() {
-  static const std::vector<std::string> names{
-      "DICT_4X4_50", "DICT_4X4_100", "DICT_4X4_250", "DICT_4X4_1000", "DICT_5X5_50", "DICT_5X5_100",
-      "DICT_5X5_250", "DICT_5X5_1000", "DICT_6X6_50", "DICT_6X6_100", "DICT_6X6_250", "DICT_6X6_1000",
-      "DICT_7X7_50", "DICT_7X7_100", "DICT_7X7_250", "DICT_7X7_1000", "DICT_ARUCO_ORIGINAL"};
-  return names;
-}
-
-Pose3 boardPose(const BoardConfig& board) {
-  const double yaw = board.yaw_deg * M_PI / 180.0;
-  const Eigen::Vector3d x(std::cos(yaw), std::sin(yaw), 0.0), z(0.0, 0.0, -1.0);
-  Pose3 T_W_B = Pose3::Identity();
-  T_W_B.linear() << x, z.cross(x), z;
-  const Eigen::Vector3d half(board.squares_x * board.square / 2, board.squares_y * board.square / 2, 0.0);
-  T_W_B.translation() = Eigen::Vector3d(board.centre.x(), board.centre.y(), board.height) - T_W_B.linear() * half;
-  return T_W_B;
-}
-
-Decor makeBoard(const BoardConfig& board) {
-  const auto& names = boardDictionaries();
+Decor makeBoard(const CharucoBoard& board) {
+  const auto& names = arucoDictionaries();
   const auto found = std::find(names.begin(), names.end(), board.dictionary);
   if (found == names.end())
     throw ConfigError("board_dictionary", "unknown ArUco dictionary '" + board.dictionary + "'; use one of OpenCV's "

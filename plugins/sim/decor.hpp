@@ -6,33 +6,18 @@
 #include <string>
 #include <vector>
 
+#include <aom/calibration_targets.hpp>
+
 #include "sim_world.hpp"
 
 namespace aom::sim {
 
-/// A ChArUco calibration board lying face up on the table, as `aom calibrate`
-/// expects it (configs/boards/charuco_board.yaml holds the same defaults).
-struct BoardConfig {
-  int squares_x = 5;
-  int squares_y = 4;
-  double square = 0.045;  ///< m
-  double marker = 0.034;  ///< m
-  std::string dictionary = "DICT_4X4_50";
-  Eigen::Vector2d centre{-0.2, 0.0};  ///< board centre on the table, m
-  double yaw_deg = -90.0;             ///< direction of the board's x axis (squares_x) from +x about +z
-  double height = 0.0002;             ///< the printed surface above the table top, m
-};
-
-/// The board's frame B in the table frame W: OpenCV's ChArUco frame (origin at
-/// the outer corner of square (0, 0), x along squares_x, y along squares_y, z
-/// into the board, i.e. down into the table).
-Pose3 boardPose(const BoardConfig& board);
-/// The board as a textured quad, 1 texel per mm, with a white margin of half a
-/// square. Throws ConfigError("board_dictionary") for an unknown dictionary and
-/// ConfigError("calibration_board") when the library was built without OpenCV aruco.
-Decor makeBoard(const BoardConfig& board);
-/// The dictionary names makeBoard accepts (OpenCV's predefined ones).
-const std::vector<std::string>& boardDictionaries();
+/// A ChArUco calibration board lying face up on the table (CharucoBoard, as
+/// `aom calibrate` expects it) as a textured quad, 1 texel per mm, with a white
+/// margin of half a square. Throws ConfigError("board_dictionary") for a name
+/// not in arucoDictionaries() and ConfigError("calibration_board") when the
+/// library was built without OpenCV aruco.
+Decor makeBoard(const CharucoBoard& board);
 
 /// A plain white sheet lying flat on the table at a known place: a landmark of
 /// known size for `aom calibrate --sheets` (configs/boards/landmark_sheets.yaml
@@ -53,7 +38,7 @@ struct DecorConfig {
   int sheets = 5;
   Eigen::Vector2d keep_clear_centre = Eigen::Vector2d::Zero();  ///< no sheet under the object
   double keep_clear_radius = 0.2;
-  std::optional<BoardConfig> board;  ///< a calibration board; no sheet over it either
+  std::optional<CharucoBoard> board;  ///< a calibration board; no sheet over it either
   std::vector<LandmarkSheet> landmark_sheets;  ///< sheets at known places; no random sheet over them
 };
 

@@ -61,7 +61,7 @@ class MujocoWorld final : public World, public SimWorld {
     s.integers("board_squares", {5, 4}, "", "board squares along its x and y").range(3, 30).elements(2);
     s.real("board_square", 0.045, "m", "board square side (whole millimetres)").range(0.005, 0.5);
     s.real("board_marker", 0.034, "m", "ArUco marker side, less than the square").range(0.003, 0.5);
-    s.choice("board_dictionary", "DICT_4X4_50", boardDictionaries(), "ArUco dictionary of the board's markers");
+    s.choice("board_dictionary", "DICT_4X4_50", arucoDictionaries(), "ArUco dictionary of the board's markers");
     s.reals("board_pose", {-0.2, 0.0, -90.0}, "m, m, deg",
             "board centre x, y on the table and the direction of its x axis (squares along x) from +x")
         .elements(3);
@@ -240,8 +240,8 @@ class MujocoWorld final : public World, public SimWorld {
   }
 
   /// The board's parameters, checked: marker inside its square, board on the table, not under the object.
-  BoardConfig readBoard(const Params& params, const DecorConfig& decor) const {
-    BoardConfig board;
+  CharucoBoard readBoard(const Params& params, const DecorConfig& decor) const {
+    CharucoBoard board;
     board.squares_x = int(params.integers("board_squares")[0]);
     board.squares_y = int(params.integers("board_squares")[1]);
     board.square = params.real("board_square");

@@ -59,7 +59,7 @@ TEST(CalibrationBoard, TheBoardFrameLiesFaceUpWithItsCentreWhereTheFileSays) {
   calibration::Board board;
   board.centre = {0.1, -0.05};
   board.yaw_deg = 30;
-  const Pose3 T_W_B = calibration::boardPose(board);
+  const Pose3 T_W_B = boardPose(board);
   EXPECT_TRUE(isRigid(T_W_B, 1e-12));
   const Eigen::Vector3d centre = T_W_B * Eigen::Vector3d(board.squares_x * board.square / 2, board.squares_y * board.square / 2, 0);
   EXPECT_LT((centre - Eigen::Vector3d(0.1, -0.05, board.height)).norm(), 1e-12);

@@ -15,13 +15,14 @@
 
 #include <aom/errors.hpp>
 
+#include "plane_fit.hpp"
+#include "yaml_file.hpp"
+
 namespace aom::calibration {
 namespace {
 
-std::string at(const std::string& file, const YAML::Mark& mark) { return file + ":" + std::to_string(mark.line + 1) + ": "; }
-
 cv::Ptr<cv::aruco::Dictionary> dictionaryOf(const Board& board) {
-  const auto& names = dictionaries();
+  const auto& names = arucoDictionaries();
   const auto found = std::find(names.begin(), names.end(), board.dictionary);
   if (found == names.end()) throw Error("unknown ArUco dictionary '" + board.dictionary + "' in " + board.source);
   return cv::aruco::getPredefinedDictionary(cv::aruco::PREDEFINED_DICTIONARY_NAME(int(found - names.begin())));
@@ -34,24 +35,8 @@ cv::Ptr<cv::aruco::CharucoBoard> charucoOf(const Board& board) {
 
 }  // namespace
 
-const std::vector<std::string>& dictionaries() {
-  // In the order of cv::aruco::PREDEFINED_DICTIONARY_NAME.
-  static const std::vector<std::string> names{
-      "DICT_4X4_50", "DICT_4X4_100", "DICT_4X4_250", "DICT_4X4_1000", "DICT_5X5_50", "DICT_5X5_100",
-      "DICT_5X5_250", "DICT_5X5_1000", "DICT_6X6_50", "DICT_6X6_100", "DICT_6X6_250", "DICT_6X6_1000",
-      "DICT_7X7_50", "DICT_7X7_100", "DICT_7X7_250", "DICT_7X7_1000", "DICT_ARUCO_ORIGINAL"};
-  return names;
-}
-
 Board readBoard(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw Error("board file '" + path + "' cannot be read; configs/boards/charuco_board.yaml is an example");
-  } catch (const YAML::Exception& e) {
-    throw Error(at(path, e.mark) + "not valid YAML: " + e.msg);
-  }
+  YAML::Node root = loadYamlFile(path, "board file", "configs/boards/charuco_board.yaml");
   if (!root.IsMap()) throw Error(path + ": expected a map (squares, square, marker, dictionary, centre, yaw_deg, height)");
   static const std::set<std::string> known{"squares", "square", "marker", "dictionary", "centre", "yaw_deg", "height"};
   for (const auto& entry : root) {
@@ -98,7 +83,7 @@ Board readBoard(const std::string& path) {
                 std::to_string(board.square) + " m): the marker sits inside a white square");
   if (root["dictionary"]) {
     board.dictionary = root["dictionary"].as<std::string>();
-    const auto& names = dictionaries();
+    const auto& names = arucoDictionaries();
     if (std::find(names.begin(), names.end(), board.dictionary) == names.end())
       throw Error(at(path, root["dictionary"].Mark()) + "dictionary: unknown '" + board.dictionary +
                   "'; OpenCV's predefined ones are DICT_4X4_50 ... DICT_7X7_1000 and DICT_ARUCO_ORIGINAL");
@@ -107,16 +92,6 @@ Board readBoard(const std::string& path) {
   real("yaw_deg", -360, 360, board.yaw_deg);
   real("height", 0.0, 0.2, board.height);
   return board;
-}
-
-Pose3 boardPose(const Board& board) {
-  const double yaw = board.yaw_deg * M_PI / 180.0;
-  const Eigen::Vector3d x(std::cos(yaw), std::sin(yaw), 0.0), z(0.0, 0.0, -1.0);
-  Pose3 T_W_B = Pose3::Identity();
-  T_W_B.linear() << x, z.cross(x), z;
-  const Eigen::Vector3d half(board.squares_x * board.square / 2, board.squares_y * board.square / 2, 0.0);
-  T_W_B.translation() = Eigen::Vector3d(board.centre.x(), board.centre.y(), board.height) - T_W_B.linear() * half;
-  return T_W_B;
 }
 
 void writeBoardImage(const Board& board, const std::string& path, double pixels_per_mm) {
@@ -156,28 +131,10 @@ static void refineWithDepth(const std::vector<RgbdFrame>& frames, const Board& b
   }
   fit.depth_points = int(points.size());
   if (points.size() < 500) return;  // no depth (or not on the board): the colour fit stands
-  // Least-squares plane with two rounds of 3-sigma outlier rejection.
-  Eigen::Vector3d normal = Eigen::Vector3d::Zero(), centroid = Eigen::Vector3d::Zero();
-  std::vector<bool> use(points.size(), true);
   double rms = 0;
-  for (int round = 0; round < 3; ++round) {
-    centroid.setZero();
-    std::size_t n = 0;
-    for (std::size_t i = 0; i < points.size(); ++i)
-      if (use[i]) centroid += points[i], ++n;
-    centroid /= double(n);
-    Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-    for (std::size_t i = 0; i < points.size(); ++i)
-      if (use[i]) scatter += (points[i] - centroid) * (points[i] - centroid).transpose();
-    normal = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvectors().col(0);
-    double sum = 0;
-    for (std::size_t i = 0; i < points.size(); ++i)
-      if (use[i]) sum += std::pow(normal.dot(points[i] - centroid), 2);
-    rms = std::sqrt(sum / double(n));
-    for (std::size_t i = 0; i < points.size(); ++i) use[i] = std::abs(normal.dot(points[i] - centroid)) < 3 * rms;
-  }
-  if (normal.dot(centroid) > 0) normal = -normal;  // towards the camera: the table's up
-  const double distance = -normal.dot(centroid);  // camera centre to the plane
+  const Plane plane = fitPlane(points, rms);
+  const Eigen::Vector3d normal = plane.normal;  // towards the camera: the table's up
+  const double distance = plane.distance;      // camera centre to the plane
   fit.plane_rms_mm = rms * 1e3;
   const Eigen::Matrix3d R = Eigen::Quaterniond::FromTwoVectors(T_W_C0.linear() * normal, Eigen::Vector3d::UnitZ())
                                 .toRotationMatrix() *

@@ -1,8 +1,9 @@
+// The camera pose from landmark sheets: the table plane in depth, the sheets
+// in colour, matched to the layout and fitted.
 #include "aom/calibration/sheets.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <numeric>
 #include <optional>
 #include <random>
@@ -11,9 +12,10 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <opencv2/imgproc.hpp>
-#include <yaml-cpp/yaml.h>
 
 #include <aom/errors.hpp>
+
+#include "plane_fit.hpp"
 
 namespace aom::calibration {
 namespace {
@@ -22,59 +24,11 @@ constexpr double kPlaneBand = 0.02;      ///< m: pixels this close to the table 
 constexpr double kMinRegionPx = 300;     ///< bright regions smaller than this are noise, not sheets
 constexpr double kCentreTolerance = 0.03;  ///< m: a sheet found this close to a layout sheet is that sheet
 
-std::string at(const std::string& file, const YAML::Mark& mark) { return file + ":" + std::to_string(mark.line + 1) + ": "; }
-
 std::string millimetres(double metres) {
   std::ostringstream text;
   text.precision(0);
   text << std::fixed << metres * 1e3;
   return text.str();
-}
-
-const std::map<std::string, Eigen::Vector2d>& paperSizes() {
-  static const std::map<std::string, Eigen::Vector2d> sizes{
-      {"A3", {0.297, 0.420}}, {"A4", {0.210, 0.297}}, {"A5", {0.148, 0.210}}, {"letter", {0.2159, 0.2794}}};
-  return sizes;
-}
-
-// ------------------------------------------------------------ layout file
-
-Sheet readSheet(const YAML::Node& node, const std::string& path, std::size_t index) {
-  const std::string key = "sheets[" + std::to_string(index + 1) + "]";
-  if (!node.IsMap())
-    throw Error(at(path, node.Mark()) + key + ": expected {centre: [x, y], yaw_deg: A, size: A4}");
-  for (const auto& entry : node) {
-    const std::string name = entry.first.as<std::string>();
-    if (name != "centre" && name != "yaw_deg" && name != "size")
-      throw Error(at(path, entry.first.Mark()) + key + "." + name + ": unknown key (a sheet has centre, yaw_deg, size)");
-  }
-  Sheet sheet;
-  sheet.name = "sheet " + std::to_string(index + 1) + " (" + path + ":" + std::to_string(node.Mark().line + 1) + ")";
-  const auto pair = [&](const YAML::Node& value, const std::string& what) {
-    try {
-      if (value.IsSequence() && value.size() == 2) return Eigen::Vector2d(value[0].as<double>(), value[1].as<double>());
-    } catch (const YAML::Exception&) {
-    }
-    throw Error(at(path, value.Mark()) + key + "." + what + ": expected two numbers in metres like [0.21, 0.297]");
-  };
-  if (!node["centre"]) throw Error(at(path, node.Mark()) + key + ".centre: missing: the sheet's centre [x, y] on the table, m");
-  sheet.centre = pair(node["centre"], "centre");
-  if (const YAML::Node yaw = node["yaw_deg"]) {
-    try {
-      sheet.yaw_deg = yaw.as<double>();
-    } catch (const YAML::Exception&) {
-      throw Error(at(path, yaw.Mark()) + key + ".yaw_deg: expected a number of degrees; got '" + yaw.Scalar() + "'");
-    }
-  }
-  if (const YAML::Node size = node["size"]) {
-    const auto named = size.IsScalar() ? paperSizes().find(size.Scalar()) : paperSizes().end();
-    sheet.size = named != paperSizes().end() ? named->second : size.IsScalar() ? Eigen::Vector2d(-1, -1) : pair(size, "size");
-    if (!(sheet.size.minCoeff() >= 0.05 && sheet.size.maxCoeff() <= 1.5))
-      throw Error(at(path, size.Mark()) + key + ".size: A3, A4, A5, letter or [w, l] in metres, each in [0.05, 1.5]; got " +
-                  (size.IsScalar() ? "'" + size.Scalar() + "'" : "[" + std::to_string(sheet.size.x()) + ", " +
-                                                                     std::to_string(sheet.size.y()) + "]"));
-  }
-  return sheet;
 }
 
 // ------------------------------------------------------------ images
@@ -129,43 +83,6 @@ float sample(const cv::Mat& image, double x, double y) {
 }
 
 // ------------------------------------------------------------ planes
-
-/// n . p + distance = 0 with n towards the camera: n . p + distance is the height above it.
-struct Plane {
-  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
-  double distance = 0.0;
-  double height(const Eigen::Vector3d& p) const { return normal.dot(p) + distance; }
-  /// Where the pixel's ray meets the plane lifted by `lift` towards the camera.
-  Eigen::Vector3d intersect(const Eigen::Vector3d& ray, double lift) const {
-    return ray * ((lift - distance) / normal.dot(ray));
-  }
-};
-
-/// Least squares with three rounds of 3-sigma rejection (as the ChArUco board's plane).
-Plane fitPlane(const std::vector<Eigen::Vector3d>& points, double& rms) {
-  Plane plane;
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  std::vector<bool> use(points.size(), true);
-  for (int round = 0; round < 3; ++round) {
-    centroid.setZero();
-    std::size_t n = 0;
-    for (std::size_t i = 0; i < points.size(); ++i)
-      if (use[i]) centroid += points[i], ++n;
-    centroid /= double(n);
-    Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-    for (std::size_t i = 0; i < points.size(); ++i)
-      if (use[i]) scatter += (points[i] - centroid) * (points[i] - centroid).transpose();
-    plane.normal = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvectors().col(0);
-    double sum = 0;
-    for (std::size_t i = 0; i < points.size(); ++i)
-      if (use[i]) sum += std::pow(plane.normal.dot(points[i] - centroid), 2);
-    rms = std::sqrt(sum / double(n));
-    for (std::size_t i = 0; i < points.size(); ++i) use[i] = std::abs(plane.normal.dot(points[i] - centroid)) < 3 * rms;
-  }
-  if (plane.normal.dot(centroid) > 0) plane.normal = -plane.normal;  // towards the camera: the table's up
-  plane.distance = -plane.normal.dot(centroid);
-  return plane;
-}
 
 std::vector<Eigen::Vector3d> depthPoints(const MeanFrame& frame, int step) {
   std::vector<Eigen::Vector3d> points;
@@ -512,54 +429,6 @@ double reprojectionRms(const std::vector<Match>& matches, const std::vector<Quad
 }
 
 }  // namespace
-
-SheetLayout readSheetLayout(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw Error("sheet layout file '" + path + "' cannot be read; configs/boards/landmark_sheets.yaml is an example");
-  } catch (const YAML::Exception& e) {
-    throw Error(at(path, e.mark) + "not valid YAML: " + e.msg);
-  }
-  if (!root.IsMap()) throw Error(path + ": expected a map (height, sheets); configs/boards/landmark_sheets.yaml is an example");
-  for (const auto& entry : root) {
-    const std::string key = entry.first.as<std::string>();
-    if (key != "height" && key != "sheets")
-      throw Error(at(path, entry.first.Mark()) + key + ": unknown key (a sheet layout holds height, sheets)");
-  }
-  SheetLayout layout;
-  layout.source = "sheet layout " + path;
-  if (const YAML::Node height = root["height"]) {
-    try {
-      layout.height = height.as<double>();
-    } catch (const YAML::Exception&) {
-      layout.height = -1;
-    }
-    if (!(layout.height >= 0 && layout.height <= 0.05))
-      throw Error(at(path, height.Mark()) + "height: the sheets' surface above the table top in metres, in [0, 0.05] "
-                  "(paper: 0.0001); got '" + height.Scalar() + "'");
-  }
-  const YAML::Node sheets = root["sheets"];
-  if (!sheets || !sheets.IsSequence() || sheets.size() < 2)
-    throw Error((sheets ? at(path, sheets.Mark()) : path + ": ") +
-                "sheets: a list of at least two sheets ({centre: [x, y], yaw_deg: A, size: A4}); one rectangle alone "
-                "fits the camera in two poses half a turn apart");
-  for (std::size_t i = 0; i < sheets.size(); ++i) layout.sheets.push_back(readSheet(sheets[i], path, i));
-  return layout;
-}
-
-std::array<Eigen::Vector3d, 4> sheetCorners(const Sheet& sheet, double height) {
-  const Eigen::Rotation2Dd R(sheet.yaw_deg * M_PI / 180.0);
-  const double w = sheet.size.x() / 2, l = sheet.size.y() / 2;
-  const Eigen::Vector2d local[4] = {{-w, -l}, {w, -l}, {w, l}, {-w, l}};
-  std::array<Eigen::Vector3d, 4> corners;
-  for (int i = 0; i < 4; ++i) {
-    const Eigen::Vector2d p = sheet.centre + R * local[i];
-    corners[i] = {p.x(), p.y(), height};
-  }
-  return corners;
-}
 
 SheetFit fitCameraPoseToSheets(const std::vector<RgbdFrame>& frames, const SheetLayout& layout) {
   if (frames.empty()) throw Error("calibration needs at least one frame");

@@ -7,29 +7,20 @@
 #include <string>
 #include <vector>
 
+#include <aom/calibration_targets.hpp>
 #include <aom/types.hpp>
 
 namespace aom::calibration {
 
-struct Board {
-  int squares_x = 5;
-  int squares_y = 4;
-  double square = 0.045;  ///< m
-  double marker = 0.034;  ///< m
-  std::string dictionary = "DICT_4X4_50";
-  Eigen::Vector2d centre{-0.2, 0.0};  ///< m, table frame
-  double yaw_deg = -90.0;
-  double height = 0.0002;  ///< m
+/// The board's geometry (aom/calibration_targets.hpp: its frame is
+/// aom::boardPose(board), its dictionary one of aom::arucoDictionaries()) and
+/// where it was read from, for messages.
+struct Board : CharucoBoard {
   std::string source = "the built-in board (configs/boards/charuco_board.yaml)";
 };
 
-/// The ArUco dictionaries known by name (OpenCV's predefined ones).
-const std::vector<std::string>& dictionaries();
 /// Reads a board file (configs/boards/charuco_board.yaml); throws Error "FILE:LINE: key: problem".
 Board readBoard(const std::string& path);
-/// The board's frame B (OpenCV ChArUco: origin at the outer corner of square
-/// (0, 0), x along squares_x, y along squares_y, z into the board) in W.
-Pose3 boardPose(const Board& board);
 /// A printable image of the board, `pixels_per_mm` resolution, white margin of half a square.
 void writeBoardImage(const Board& board, const std::string& path, double pixels_per_mm);
 

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include <aom/calibration_targets.hpp>
 #include <aom/types.hpp>
 
 namespace aom::calibration {
@@ -38,8 +39,8 @@ struct SheetLayout {
 /// Reads a layout file; throws Error "FILE:LINE: key: problem; fix".
 SheetLayout readSheetLayout(const std::string& path);
 
-/// The sheet's corners in the table frame, counter-clockwise seen from above,
-/// starting at its local (-w/2, -l/2).
+/// The sheet's corners in the table frame (aom::rectangleCorners), counter-clockwise
+/// seen from above, starting at its local (-w/2, -l/2).
 std::array<Eigen::Vector3d, 4> sheetCorners(const Sheet& sheet, double height);
 
 struct SheetFit {

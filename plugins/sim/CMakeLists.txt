@@ -21,6 +21,9 @@ add_library(aom_sim_core STATIC
   objects_paint.cpp
   objects_image.cpp
   mesh_io.cpp
+  mesh_obj.cpp
+  mesh_ply.cpp
+  mesh_stl.cpp
   wam_kinematics.cpp
   decor.cpp
   physics.cpp

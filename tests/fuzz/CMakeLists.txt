@@ -58,7 +58,8 @@ target_include_directories(fuzz_pcd SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(fuzz_pcd PRIVATE ${PCL_DEFINITIONS})
 
 set(sim ${PROJECT_SOURCE_DIR}/plugins/sim)
-add_library(fuzz_sim_mesh STATIC ${sim}/mesh_io.cpp ${sim}/objects_image.cpp)
+add_library(fuzz_sim_mesh STATIC ${sim}/mesh_io.cpp ${sim}/mesh_obj.cpp ${sim}/mesh_ply.cpp ${sim}/mesh_stl.cpp
+  ${sim}/objects_image.cpp)
 target_include_directories(fuzz_sim_mesh PUBLIC ${sim})
 target_link_libraries(fuzz_sim_mesh PUBLIC aom::sdk PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)
 foreach(format obj stl ply)

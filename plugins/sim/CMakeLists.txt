@@ -47,4 +47,5 @@ set_target_properties(aom_sim_core PROPERTIES POSITION_INDEPENDENT_CODE ON
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 
 # The plugins: mujoco_world, sim_kinect_v1, sim_arm, mjcf_arm.
-aom_add_plugin(aom_sim SOURCES world_plugin.cpp camera_plugin.cpp arm_plugin.cpp mjcf_arm.cpp LINK_LIBRARIES aom_sim_core)
+aom_add_plugin(aom_sim SOURCES world_plugin.cpp camera_plugin.cpp arm_plugin.cpp mjcf_arm.cpp support_change.cpp
+  LINK_LIBRARIES aom_sim_core)

@@ -11,6 +11,7 @@
 #include "manipulation_plans.hpp"
 #include "outcome/arm_sensors.hpp"
 #include "sim_world.hpp"
+#include "support_change.hpp"
 #include "wam_kinematics.hpp"
 
 namespace aom::sim {
@@ -143,16 +144,9 @@ class SimArm final : public Arm, private MotionCostModel {
     if (!steps.front().problem.empty()) return failure(steps.front().problem);
     for (const GraspPlan& step : steps)
       if (const MotionEstimate reach = estimatePath(allWaypoints(step)); !reach.reachable) return failure(reach.reason);
-    Physics& physics = world_->physics();
-    Pose3 intended = Pose3::Identity();
-    for (const GraspPlan& step : steps) {
-      if (std::string problem = executeStep(step); !problem.empty()) return failure(problem);
-      intended = settledMotion(step) * intended;
-    }
-    world_->afterArmAction(true);
-    // Which side ended down is the camera's call (the pipeline registers the next view to the model).
-    return {true, "support changed: " + action.task.name() + (steps.size() > 1 ? " in two steps" : ""),
-            physics.time(), intended};
+    return carryOutSupportChange(
+        action, steps, *world_, [this](const GraspPlan& step) { return executeStep(step); },
+        [this](const std::string& problem) { return failure(problem); });
   }
 
  private:

@@ -16,6 +16,7 @@
 #include "outcome/arm_sensors.hpp"
 #include "robot_controller.hpp"
 #include "sim_world.hpp"
+#include "support_change.hpp"
 
 namespace aom::sim {
 
@@ -154,16 +155,9 @@ class MjcfArm final : public Arm, private MotionCostModel {
     const std::vector<GraspPlan> steps = supportChangeSteps(action, settings_);
     if (!steps.front().problem.empty()) return failure(steps.front().problem);
     if (const MotionEstimate reach = estimateSupportChange(action); !reach.reachable) return failure(reach.reason);
-    Physics& physics = world_->physics();
-    Pose3 intended = Pose3::Identity();
-    for (const GraspPlan& step : steps) {
-      if (std::string problem = executeStep(step); !problem.empty()) return failure(problem);
-      intended = settledMotion(step) * intended;
-    }
-    world_->afterArmAction(true);
-    // Which side ended down is the camera's call (the pipeline registers the next view to the model).
-    return {true, "support changed: " + action.task.name() + (steps.size() > 1 ? " in two steps" : ""), physics.time(),
-            intended};
+    return carryOutSupportChange(
+        action, steps, *world_, [this](const GraspPlan& step) { return executeStep(step); },
+        [this](const std::string& problem) { return failure(problem); });
   }
 
  private:

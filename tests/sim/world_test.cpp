@@ -514,7 +514,8 @@ TEST(SimArm, ArmOutcomeUsesNoObjectState) {
   const fs::path sim_dir = fs::path(AOM_SOURCE_DIR) / "plugins" / "sim";
   std::vector<fs::path> files = {sim_dir / "arm_plugin.cpp", sim_dir / "mjcf_arm.cpp", sim_dir / "robot_controller.cpp",
                                  sim_dir / "robot_controller.hpp", sim_dir / "manipulation_plans.cpp",
-                                 sim_dir / "manipulation_plans.hpp"};
+                                 sim_dir / "manipulation_plans.hpp", sim_dir / "support_change.cpp",
+                                 sim_dir / "support_change.hpp"};
   for (const auto& entry : fs::directory_iterator(sim_dir / "outcome")) files.push_back(entry.path());
   const std::regex object_state(R"(objectPose|objectSpeed|object_body|placeObject|groundTruth|GroundTruth)");
   const std::regex physics_include(R"(#include\s+"(\.\./)?physics\.hpp")");

@@ -91,7 +91,7 @@ if(AOM_FUZZ)
   return()
 endif()
 include(sdk/cmake/aomPlugin.cmake)
-add_subdirectory(support)
+add_subdirectory(sdk/support)
 add_subdirectory(framework)
 add_subdirectory(plugins)
 

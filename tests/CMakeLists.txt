@@ -82,7 +82,7 @@ add_test(NAME sdk.headers_are_light
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/check_sdk_includes.sh ${PROJECT_SOURCE_DIR}/sdk/include)
 
 # Plugins include only their own folder's headers, installed headers (sdk/,
-# support/) and system headers: what an out-of-tree plugin can include too.
+# sdk/support/) and system headers: what an out-of-tree plugin can include too.
 add_test(NAME sdk.plugins_include_only_installed_headers
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/check_plugin_includes.sh ${PROJECT_SOURCE_DIR})
 

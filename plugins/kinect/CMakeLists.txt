@@ -1,5 +1,5 @@
 # kinect_v1: a Kinect v1 through libfreenect, built when libfreenect is found;
-# what needs no hardware is in support/depth_camera.
+# what needs no hardware is in sdk/support/depth_camera.
 find_package(PkgConfig QUIET)
 if(PkgConfig_FOUND)
   pkg_check_modules(LIBFREENECT QUIET IMPORTED_TARGET libfreenect)

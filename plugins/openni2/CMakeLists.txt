@@ -1,5 +1,5 @@
 # openni2: OpenNI2 RGB-D cameras, built when libopenni2 is found (pkg-config);
-# what needs no hardware is in support/depth_camera.
+# what needs no hardware is in sdk/support/depth_camera.
 find_package(PkgConfig QUIET)
 if(PkgConfig_FOUND)
   pkg_check_modules(LIBOPENNI2 QUIET IMPORTED_TARGET libopenni2)

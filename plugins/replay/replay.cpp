@@ -1,5 +1,5 @@
 // replay_camera, replay_arm, replay_world: a recording (aom run --record, TUM
-// RGB-D layout, see support/recording) played back through the camera, arm
+// RGB-D layout, see sdk/support/recording) played back through the camera, arm
 // and world slots, so that the perception side can be re-run on identical
 // frames with no physics and no robot.
 //

@@ -40,9 +40,9 @@ aom_fuzz_target(fuzz_sweep_file SOURCES ${fw}/sweep/src/sweep_file.cpp ${fw}/swe
 target_include_directories(fuzz_sweep_file PRIVATE ${fw}/sweep/include)
 
 # The recording's readers (also the recording's object_mesh.ply for fuzz_ply_cloud).
-file(GLOB recording_sources ${PROJECT_SOURCE_DIR}/support/recording/src/*.cpp)
+file(GLOB recording_sources ${PROJECT_SOURCE_DIR}/sdk/support/recording/src/*.cpp)
 add_library(fuzz_recording_lib STATIC ${recording_sources})
-target_include_directories(fuzz_recording_lib PUBLIC ${PROJECT_SOURCE_DIR}/support/recording/include)
+target_include_directories(fuzz_recording_lib PUBLIC ${PROJECT_SOURCE_DIR}/sdk/support/recording/include)
 target_link_libraries(fuzz_recording_lib PUBLIC aom::sdk
   PRIVATE opencv_core opencv_imgproc opencv_imgcodecs yaml-cpp nlohmann_json::nlohmann_json)
 

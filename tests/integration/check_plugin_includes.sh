@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Plugins include only what an out-of-tree plugin could include too: headers
 # of their own folder, installed headers (the SDK and the support libraries of
-# support/), and system or third-party headers. A quoted include or an
+# sdk/support/), and system or third-party headers. A quoted include or an
 # <aom/...> include that resolves to none of those (a framework header, a
 # header of another plugin's folder) is named with its file and line.
 #
@@ -9,7 +9,7 @@
 set -euo pipefail
 source_dir=$(realpath "$1")
 installed_roots=("$source_dir/sdk/include")
-for support_include in "$source_dir"/support/*/include; do
+for support_include in "$source_dir"/sdk/support/*/include; do
   [[ -d "$support_include" ]] && installed_roots+=("$support_include")
 done
 

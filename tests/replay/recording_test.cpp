@@ -1,4 +1,4 @@
-// The recording format (support/recording): depth encoding, TUM lists,
+// The recording format (sdk/support/recording): depth encoding, TUM lists,
 // camera files, actions, meshes, and a written recording read back exactly.
 #include <fstream>
 

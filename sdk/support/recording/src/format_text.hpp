@@ -1,6 +1,6 @@
 #pragma once
 // Number and line formatting shared by the recording's formats (inside
-// support/recording only): one spelling of numbers, stamps and "FILE:LINE: "
+// sdk/support/recording only): one spelling of numbers, stamps and "FILE:LINE: "
 // so that every file writes and every reader reports them alike.
 #include <cstdio>
 #include <fstream>

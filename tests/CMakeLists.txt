@@ -31,19 +31,49 @@ set(test_definitions
   AOM_PLUGIN_DIR="${AOM_PLUGIN_OUTPUT_DIRECTORY}"
   AOM_BROKEN_PLUGIN_DIR="${AOM_BROKEN_PLUGIN_DIR}")
 
-# aom_test(NAME SOURCES... [DEPENDS targets...]): a GoogleTest executable run
-# from the source folder, with the paths above compiled in.
+# The tests' main (tests/support/test_main.cpp): a run whose every test
+# skipped exits 77, reported by ctest as skipped.
+add_library(aom_test_main STATIC support/test_main.cpp)
+target_link_libraries(aom_test_main PUBLIC GTest::gtest)
+
+# aom_discover_suites(TARGET [PREFIX p] [LABELS l...]): one ctest test per
+# GoogleTest suite of TARGET, listed after each link (discover_suites.cmake).
+# A suite runs in one process: its SetUpTestSuite fixture is built once, and
+# a program of many quick tests starts once per suite, not once per test.
+function(aom_discover_suites target)
+  cmake_parse_arguments(ARG "" "PREFIX" "LABELS" ${ARGN})
+  set(suites_file ${CMAKE_CURRENT_BINARY_DIR}/${target}_suites.cmake)
+  set(include_file ${CMAKE_CURRENT_BINARY_DIR}/${target}_include.cmake)
+  add_custom_command(TARGET ${target} POST_BUILD
+    COMMAND ${CMAKE_COMMAND} -D EXECUTABLE=$<TARGET_FILE:${target}> -D WORKING_DIRECTORY=${PROJECT_SOURCE_DIR}
+            -D PREFIX=${ARG_PREFIX} -D "LABELS=${ARG_LABELS}" -D TIMEOUT=${AOM_TEST_DISCOVERY_TIMEOUT}
+            -D OUTPUT=${suites_file} -P ${PROJECT_SOURCE_DIR}/tests/cmake/discover_suites.cmake
+    BYPRODUCTS ${suites_file} VERBATIM)
+  file(WRITE ${include_file}
+    "if(EXISTS [==[${suites_file}]==])\n  include([==[${suites_file}]==])\n"
+    "else()\n  add_test(${target}_NOT_BUILT ${target}_NOT_BUILT)\nendif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${include_file})
+endfunction()
+
+# aom_test(NAME SOURCES... [DEPENDS targets...] [PER_TEST]): a GoogleTest
+# executable run from the source folder, with the paths above compiled in;
+# one ctest test per suite, or per test with PER_TEST (programs of long,
+# independent scenarios, which ctest then spreads over the cores).
 function(aom_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
+  cmake_parse_arguments(ARG "PER_TEST" "" "SOURCES;DEPENDS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE aom::framework GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE aom::framework aom_test_main)
   target_compile_definitions(${name} PRIVATE ${test_definitions})
   if(ARG_DEPENDS)
     add_dependencies(${name} ${ARG_DEPENDS})
   endif()
   # AOM_PLUGIN_PATH is cleared so that a developer's own plugins do not change the results.
-  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT ${AOM_TEST_DISCOVERY_TIMEOUT}
-    PROPERTIES ENVIRONMENT "AOM_PLUGIN_PATH=")
+  if(ARG_PER_TEST)
+    gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT ${AOM_TEST_DISCOVERY_TIMEOUT}
+      PROPERTIES ENVIRONMENT "AOM_PLUGIN_PATH=" SKIP_RETURN_CODE 77)
+  else()
+    aom_discover_suites(${name})
+  endif()
 endfunction()
 
 aom_test(aom_unit_tests SOURCES
@@ -168,7 +198,7 @@ endif()
 # The whole method through `aom run` (small and fast; the full run is `make run`).
 if(TARGET aom_pipeline AND TARGET aom_sim)
   find_package(nlohmann_json 3 REQUIRED)
-  aom_test(aom_end_to_end_tests DEPENDS aom SOURCES integration/test_support.cpp end_to_end/end_to_end_test.cpp
+  aom_test(aom_end_to_end_tests PER_TEST DEPENDS aom SOURCES integration/test_support.cpp end_to_end/end_to_end_test.cpp
     end_to_end/action_checks_test.cpp
     end_to_end/unseen_objects_test.cpp
     end_to_end/checkpoint_store_test.cpp
@@ -263,7 +293,7 @@ endif()
 # Real frames in (issue 21): aom import, the table plane, aom segment and the
 # calibration check, on folders the tests write and on ../shared/data/real.
 if(TARGET aom_scene AND TARGET aom_replay AND TARGET aom_table_cluster)
-  aom_test(aom_real_frames_tests DEPENDS aom aom_replay aom_table_cluster SOURCES
+  aom_test(aom_real_frames_tests PER_TEST DEPENDS aom aom_replay aom_table_cluster SOURCES
     integration/test_support.cpp
     real/import_test.cpp
     real/real_frames_test.cpp)

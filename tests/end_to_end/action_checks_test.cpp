@@ -16,10 +16,6 @@ namespace aom::test {
 namespace {
 namespace fs = std::filesystem;
 
-// The fast variant of the end-to-end test (EndToEnd.TheMilkBoxIsModelledCompletely).
-const std::string kFastRun =
-    "run configs/default.yaml --set features.plugin=orb --set pipeline.map_voxel=0.006 "
-    "--set mesher.plugin=cgal_advancing_front ";
 
 std::string fileText(const fs::path& file) {
   std::ifstream in(file);
@@ -46,7 +42,7 @@ std::vector<std::string> rowsWithVerdict(const fs::path& run, const std::string&
 TEST(ActionChecks, AnObjectTippedBetweenTwoPushesIsSeenByTheCameraWhileTheArmReportsPushed) {
   TempFolder folder("tipped");
   const fs::path out = folder.path() / "run";
-  const CommandResult result = runAom(kFastRun +
+  const CommandResult result = runAom(kFastDefaultRun +
                                       "--set pipeline.max_loops=1 --set world.test_disturbance=tip "
                                       "--set world.test_disturbance_after=5 --out " + out.string());
   ASSERT_EQ(result.exit_code, 0) << result.err;
@@ -61,7 +57,7 @@ TEST(ActionChecks, AnObjectTippedBetweenTwoPushesIsSeenByTheCameraWhileTheArmRep
 TEST(ActionChecks, AnObjectPushedOutOfTheWorkspaceIsLostToTheSegmenter) {
   TempFolder folder("lost");
   const fs::path out = folder.path() / "run";
-  const CommandResult result = runAom(kFastRun +
+  const CommandResult result = runAom(kFastDefaultRun +
                                       "--set world.test_disturbance=off_table --set world.test_disturbance_after=3 "
                                       "--out " + out.string());
   ASSERT_EQ(result.exit_code, 0) << result.err;
@@ -79,7 +75,7 @@ TEST(ActionChecks, AnObjectPushedOutOfTheWorkspaceIsLostToTheSegmenter) {
 TEST(ActionChecks, AFirstLoopLostEarlyIsStillEvaluatedAgainstTheTruth) {
   TempFolder folder("lost_early");
   const fs::path out = folder.path() / "run";
-  const CommandResult result = runAom(kFastRun +
+  const CommandResult result = runAom(kFastDefaultRun +
                                       "--set world.test_disturbance=off_table --set world.test_disturbance_after=1 "
                                       "--out " + out.string());
   ASSERT_EQ(result.exit_code, 0) << result.err;
@@ -103,7 +99,7 @@ TEST(ActionChecks, AFirstLoopLostEarlyIsStillEvaluatedAgainstTheTruth) {
 TEST(ActionChecks, ASupportChangeThatLandsOnAnotherSideIsRecognisedAndTheModelIsStillComplete) {
   TempFolder folder("other_side");
   const fs::path out = folder.path() / "run";
-  const CommandResult result = runAom(kFastRun +
+  const CommandResult result = runAom(kFastDefaultRun +
                                       "--set pipeline.max_loops=3 --set world.test_disturbance=tip "
                                       "--set world.test_disturbance_axis=x --set world.test_disturbance_on=support_change "
                                       "--out " + out.string());

@@ -1,5 +1,5 @@
-// The whole method through `aom run`, small and fast: the simulated milk box
-// with ORB keypoints and a 6 mm voxel map, until the model is complete. The
+// The whole method through `aom run`, small and fast (kFastDefaultRun): the
+// simulated milk box until the model is complete. The
 // figures come from metrics.json, computed against the simulation's truth
 // after the run (the pipeline never sees it). The full-size run is `make run`.
 #include <fstream>
@@ -18,8 +18,7 @@ TEST(EndToEnd, TheMilkBoxIsModelledCompletely) {
   TempFolder folder("end_to_end");
   const fs::path out = folder.path() / "run";
   const CommandResult result = runAom(
-      "run configs/default.yaml --set features.plugin=orb --set pipeline.map_voxel=0.006 "
-      "--set pipeline.max_loops=3 --set mesher.plugin=cgal_advancing_front --out " + out.string());
+      kFastDefaultRun + "--set pipeline.max_loops=3 --out " + out.string());
   ASSERT_EQ(result.exit_code, 0) << result.err;
   nlohmann::json metrics;
   std::ifstream(out / "metrics.json") >> metrics;
@@ -63,8 +62,7 @@ int checkpointsIn(const fs::path& run) {
 TEST(EndToEnd, AKilledRunResumesToTheResultOfAnUninterruptedOne) {
   TempFolder folder("resume");
   const std::string settings =
-      "run configs/default.yaml --set features.plugin=orb --set pipeline.map_voxel=0.006 --set pipeline.loop_degrees=120 "
-      "--set pipeline.max_loops=2 --set mesher.plugin=cgal_advancing_front ";
+      kFastDefaultRun + "--set pipeline.loop_degrees=120 --set pipeline.max_loops=2 ";
   const fs::path whole = folder.path() / "whole", killed = folder.path() / "killed";
   const CommandResult reference = runAom(settings + "--out " + whole.string());
   ASSERT_EQ(reference.exit_code, 0) << reference.err;

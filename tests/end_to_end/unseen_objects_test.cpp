@@ -31,8 +31,7 @@ TEST_P(UnseenObjectRun, TheDefaultConfigModelsItCompletely) {
   TempFolder folder(std::string("unseen_") + GetParam().name);
   const fs::path out = folder.path() / "run";
   std::ostringstream command;
-  command << "run configs/default.yaml --set features.plugin=orb --set pipeline.map_voxel=0.006 "
-          << "--set mesher.plugin=cgal_advancing_front --set world.object=mesh:" << mesh.string()
+  command << kFastDefaultRun << "--set world.object=mesh:" << mesh.string()
           << " --set world.mass=" << GetParam().mass << " --out " << out.string();
   const CommandResult result = runAom(command.str());
   ASSERT_EQ(result.exit_code, 0) << result.err;

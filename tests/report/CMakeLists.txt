@@ -20,11 +20,11 @@ endforeach()
 add_executable(aom_report_tests report_cli_test.cpp report_budget_test.cpp
                ${CMAKE_CURRENT_SOURCE_DIR}/../integration/test_support.cpp)
 target_include_directories(aom_report_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../integration)
-target_link_libraries(aom_report_tests PRIVATE aom_report aom_evaluation GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(aom_report_tests PRIVATE aom_report aom_evaluation aom_test_main nlohmann_json::nlohmann_json)
 target_compile_definitions(aom_report_tests PRIVATE ${test_definitions} AOM_REPORT_FIXTURE_DIR="${report_fixture}")
 add_dependencies(aom_report_tests aom ${report_plugin_targets})
 gtest_discover_tests(aom_report_tests TEST_PREFIX "report." WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT ${AOM_TEST_DISCOVERY_TIMEOUT}
-  PROPERTIES ENVIRONMENT "AOM_PLUGIN_PATH=" FIXTURES_REQUIRED report_folders)
+  PROPERTIES ENVIRONMENT "AOM_PLUGIN_PATH=" FIXTURES_REQUIRED report_folders SKIP_RETURN_CODE 77)
 
 # Headless Chromium opens the pages as a reader would (render_in_chromium.py):
 # no console error, nothing fetched, a first screen that is not blank, a viewer

@@ -8,17 +8,23 @@
 function(aom_sweep_executable name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/../integration/test_support.cpp)
-  target_link_libraries(${name} PRIVATE aom_sweep GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE aom_sweep aom_test_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../integration)
   target_compile_definitions(${name} PRIVATE ${test_definitions})
   add_dependencies(${name} aom ${ARG_DEPENDS})
 endfunction()
 
-# aom_sweep_test(NAME SOURCES... [DEPENDS targets...]): one ctest test per GoogleTest test.
+# aom_sweep_test(NAME SOURCES... [DEPENDS targets...] [PER_TEST]): one ctest
+# test per GoogleTest suite, or per test with PER_TEST.
 function(aom_sweep_test name)
-  aom_sweep_executable(${name} ${ARGN})
-  gtest_discover_tests(${name} TEST_PREFIX "sweep." WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT ${AOM_TEST_DISCOVERY_TIMEOUT}
-    PROPERTIES ENVIRONMENT "AOM_PLUGIN_PATH=" LABELS sweep)
+  cmake_parse_arguments(ARG "PER_TEST" "" "" ${ARGN})
+  aom_sweep_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
+  if(ARG_PER_TEST)
+    gtest_discover_tests(${name} TEST_PREFIX "sweep." WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT ${AOM_TEST_DISCOVERY_TIMEOUT}
+      PROPERTIES ENVIRONMENT "AOM_PLUGIN_PATH=" LABELS sweep SKIP_RETURN_CODE 77)
+  else()
+    aom_discover_suites(${name} PREFIX "sweep." LABELS sweep)
+  endif()
 endfunction()
 
 # The cells of the real sweeps run the simulated world and the method's plugins.
@@ -40,13 +46,13 @@ aom_sweep_test(aom_sweep_tests DEPENDS ${sweep_plugin_targets} SOURCES
 
 if(TARGET aom_pipeline AND TARGET aom_sim)
   # `aom sweep` end to end on tiny real runs (~3 s a cell): resume, kill, crash, determinism.
-  aom_sweep_test(aom_sweep_cli_tests DEPENDS ${sweep_plugin_targets} SOURCES sweep_cli_test.cpp)
+  aom_sweep_test(aom_sweep_cli_tests PER_TEST DEPENDS ${sweep_plugin_targets} SOURCES sweep_cli_test.cpp)
   # A one-node Slurm cluster on localhost runs the tiny sweep as a job array.
   # One plain test (gtest_discover_tests cannot pass two labels); GTEST_SKIP
-  # inside shows as skipped.
+  # inside exits 77 (tests/support/test_main.cpp), shown as skipped.
   aom_sweep_executable(aom_sweep_slurm_tests DEPENDS ${sweep_plugin_targets} SOURCES slurm_test.cpp)
   add_test(NAME sweep.SlurmSweep.AJobArrayGivesTheNumbersOfALocalRun COMMAND aom_sweep_slurm_tests
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(sweep.SlurmSweep.AJobArrayGivesTheNumbersOfALocalRun PROPERTIES
-    LABELS "sweep;slurm" ENVIRONMENT "AOM_PLUGIN_PATH=" TIMEOUT 900 SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+    LABELS "sweep;slurm" ENVIRONMENT "AOM_PLUGIN_PATH=" TIMEOUT 900 SKIP_RETURN_CODE 77)
 endif()

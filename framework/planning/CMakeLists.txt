@@ -4,7 +4,9 @@
 # voxel code keeps normal floating-point optimisation.
 find_package(CGAL 5.5 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-include(CGAL_Eigen3_support)
+# By path: a find_package(CGAL) after the first (sdk/support/box_frame) returns
+# before it adds its modules to CMAKE_MODULE_PATH.
+include(${CGAL_MODULES_DIR}/CGAL_Eigen3_support.cmake)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/obb.cpp)
   add_library(aom_planning_obb STATIC src/obb.cpp)

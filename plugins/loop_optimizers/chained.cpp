@@ -3,7 +3,7 @@
 // optimisers, so a run's figures compare like with like.
 #include "loop_support.hpp"
 
-namespace aom::loop {
+namespace aom::loop_optimizers {
 namespace {
 
 class Chained final : public LoopOptimizer {
@@ -26,4 +26,4 @@ class Chained final : public LoopOptimizer {
 
 AOM_PLUGIN(loop_optimizer, Chained, "chained")
 
-}  // namespace aom::loop
+}  // namespace aom::loop_optimizers

@@ -8,7 +8,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 
-namespace aom::loop {
+namespace aom::loop_optimizers {
 
 namespace {
 
@@ -277,4 +277,4 @@ int gaugeFrame(const std::vector<int>& part, const std::vector<std::pair<int, in
   return part.front() == 0 ? 0 : bestConnected(part, links);
 }
 
-}  // namespace aom::loop
+}  // namespace aom::loop_optimizers

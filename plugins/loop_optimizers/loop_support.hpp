@@ -11,7 +11,7 @@
 
 #include <aom/loop_optimizer.hpp>
 
-namespace aom::loop {
+namespace aom::loop_optimizers {
 
 /// One matched pair of an edge: `p` in cloud `to`'s frame, `q` in cloud
 /// `from`'s frame, so that T_from_to * p ≈ q.
@@ -96,4 +96,4 @@ int gaugeFrame(const std::vector<int>& part, const std::vector<std::pair<int, in
 /// and the overlapping non-neighbours) closes a loop.
 inline bool isNeighbourEdge(int from, int to) { return from - to == 1 || to - from == 1; }
 
-}  // namespace aom::loop
+}  // namespace aom::loop_optimizers

@@ -24,7 +24,7 @@
 
 #include "loop_support.hpp"
 
-namespace aom::loop {
+namespace aom::loop_optimizers {
 namespace {
 
 // Problems up to this many free frames use dense QR; larger ones a sparse
@@ -242,4 +242,4 @@ class PoseGraph final : public LoopOptimizer {
 
 AOM_PLUGIN(loop_optimizer, PoseGraph, "pose_graph")
 
-}  // namespace aom::loop
+}  // namespace aom::loop_optimizers

@@ -18,7 +18,7 @@
 
 #include "loop_support.hpp"
 
-namespace aom::loop {
+namespace aom::loop_optimizers {
 namespace {
 
 using Corners = std::array<Eigen::Vector3d, 8>;
@@ -260,4 +260,4 @@ class VirtualMate final : public LoopOptimizer {
 
 AOM_PLUGIN(loop_optimizer, VirtualMate, "virtual_mate")
 
-}  // namespace aom::loop
+}  // namespace aom::loop_optimizers

@@ -13,7 +13,7 @@
 
 namespace aom::opencv_features {
 
-class OpenCvMatcher : public FeatureMatcher {
+class OpenCvMatcher : public Features {
  public:
   /// Declares the keys every matcher reads. `crop_margin` and `image_scale`
   /// are the plugin's defaults; `float_descriptors` adds the FLANN setting.

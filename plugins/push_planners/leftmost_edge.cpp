@@ -1,5 +1,6 @@
 // leftmost_edge (leftmost_edge.hpp): its parameters, its state for resume and the
 // plan of one call.
+#include <aom/text.hpp>
 #include "leftmost_edge.hpp"
 
 #include <algorithm>
@@ -7,9 +8,8 @@
 #include <limits>
 
 #include "push_scale.hpp"
-#include "text.hpp"
 
-namespace aom::plugins {
+namespace aom::push_planners {
 
 double quantile(std::vector<double> values, double q) {
   const std::size_t k = std::min(values.size() - 1, std::size_t(q * double(values.size() - 1) + 0.5));
@@ -163,4 +163,4 @@ void LeftmostEdge::scaleToStance(const ObjectView& view, const Footprint& footpr
 
 AOM_PLUGIN(push_planner, LeftmostEdge, "leftmost_edge")
 
-}  // namespace aom::plugins
+}  // namespace aom::push_planners

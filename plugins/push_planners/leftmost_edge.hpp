@@ -44,7 +44,7 @@
 
 #include "round_footprint.hpp"
 
-namespace aom::plugins {
+namespace aom::push_planners {
 
 constexpr double kDeg = M_PI / 180.0;
 
@@ -294,4 +294,4 @@ class LeftmostEdge final : public PushPlanner {
   double last_shift_ = 0.025;  // m the last push moved the footprint centre; before any, half of push_distance
 };
 
-}  // namespace aom::plugins
+}  // namespace aom::push_planners

@@ -1,14 +1,14 @@
 // leftmost_edge: keeping the object in place (anchor, footprint sides, drift
 // correction, reachable stand-ins) and carrying the last push with its motion.
+#include <aom/text.hpp>
 #include "leftmost_edge.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-#include "text.hpp"
 
-namespace aom::plugins {
+namespace aom::push_planners {
 
 Footprint LeftmostEdge::footprintOf(const ObjectView& view, const Segment& face) const {
   Footprint footprint;
@@ -184,4 +184,4 @@ double LeftmostEdge::leftShare(const RgbdFrame& frame, const ObjectView& view, c
   return (column(frame, p) - view.left) / width;
 }
 
-}  // namespace aom::plugins
+}  // namespace aom::push_planners

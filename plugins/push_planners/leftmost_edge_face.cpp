@@ -9,10 +9,10 @@
 #include <Eigen/Eigenvalues>
 
 #include <aom/random.hpp>
+#include <aom/text.hpp>
 
-#include "text.hpp"
 
-namespace aom::plugins {
+namespace aom::push_planners {
 
 ObjectView LeftmostEdge::look(const RgbdFrame& frame, const PointCloud& cloud) const {
   ObjectView view;
@@ -293,4 +293,4 @@ void LeftmostEdge::contiguousRun(const std::vector<double>& sorted, double& lo, 
   for (auto it = std::make_reverse_iterator(start); it != sorted.rend() && lo - *it < kGap; ++it) lo = *it;
 }
 
-}  // namespace aom::plugins
+}  // namespace aom::push_planners

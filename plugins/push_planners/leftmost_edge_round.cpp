@@ -1,5 +1,6 @@
 // leftmost_edge on a round footprint (round_footprint.hpp): pushed along a
 // tangent inside the rim, so that the finger's friction turns it.
+#include <aom/text.hpp>
 #include "leftmost_edge.hpp"
 
 #include <algorithm>
@@ -8,9 +9,8 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "text.hpp"
 
-namespace aom::plugins {
+namespace aom::push_planners {
 
 bool LeftmostEdge::looksRound(const ObjectView& view) const {
   std::string why;
@@ -141,4 +141,4 @@ PushPlan LeftmostEdge::methodPush(const RgbdFrame& frame, const ObjectView& view
   return plan;
 }
 
-}  // namespace aom::plugins
+}  // namespace aom::push_planners

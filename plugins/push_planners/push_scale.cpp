@@ -5,7 +5,7 @@
 #include <iomanip>
 #include <sstream>
 
-namespace aom::plugins {
+namespace aom::push_planners {
 namespace {
 
 std::string mm(double metres) {
@@ -57,4 +57,4 @@ PushScale derivePushScale(const StanceSize& size, double given_height, double gi
   return scale;
 }
 
-}  // namespace aom::plugins
+}  // namespace aom::push_planners

@@ -3,7 +3,7 @@
 // first view of each stance when the config leaves them at 0. Library-internal.
 #include <string>
 
-namespace aom::plugins {
+namespace aom::push_planners {
 
 /// What the first view of a stance shows: the top's height above the table
 /// and the footprint's half extents (m).
@@ -36,4 +36,4 @@ struct PushScale {
 ///   face, not its corner, and the lever stays long.
 PushScale derivePushScale(const StanceSize& size, double given_height, double given_distance, double given_inset);
 
-}  // namespace aom::plugins
+}  // namespace aom::push_planners

@@ -1,5 +1,4 @@
 #include "round_footprint.hpp"
-#include "text.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +7,9 @@
 
 #include <Eigen/Dense>
 
-namespace aom::plugins {
+#include <aom/text.hpp>
+
+namespace aom::push_planners {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
@@ -149,4 +150,4 @@ RimPush rimPushAlong(const RoundFootprint& round, const Eigen::Vector2d& directi
   return rimPush(round, outward, t, depth);
 }
 
-}  // namespace aom::plugins
+}  // namespace aom::push_planners

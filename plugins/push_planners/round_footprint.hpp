@@ -14,7 +14,7 @@
 
 #include <Eigen/Core>
 
-namespace aom::plugins {
+namespace aom::push_planners {
 
 /// A circle on the table fitted to the points on the object's sides.
 struct RoundFootprint {
@@ -66,4 +66,4 @@ std::vector<RimPush> rimPushesAround(const RoundFootprint& round, double angle, 
 /// The rim push that runs along `direction` and turns the body with `sense`.
 RimPush rimPushAlong(const RoundFootprint& round, const Eigen::Vector2d& direction, double sense, double depth);
 
-}  // namespace aom::plugins
+}  // namespace aom::push_planners

@@ -15,7 +15,7 @@
 #include <aom/parallel.hpp>
 #include <aom/segmenter.hpp>
 
-namespace aom::plugins {
+namespace aom::table_cluster {
 namespace {
 
 class TableCluster final : public Segmenter {
@@ -294,4 +294,4 @@ class TableCluster final : public Segmenter {
 
 AOM_PLUGIN(segmenter, TableCluster, "table_cluster")
 
-}  // namespace aom::plugins
+}  // namespace aom::table_cluster

@@ -6,7 +6,7 @@
 
 #include <aom/task_scorer.hpp>
 
-namespace aom::scorers {
+namespace aom::task_scorers {
 namespace {
 
 /// Share of the voxels the simulated views would see that the model already
@@ -90,4 +90,4 @@ class InformationGainScorer final : public TaskScorer {
 AOM_PLUGIN(task_scorer, ProductScorer, "product")
 AOM_PLUGIN(task_scorer, InformationGainScorer, "information_gain")
 
-}  // namespace aom::scorers
+}  // namespace aom::task_scorers

@@ -323,7 +323,7 @@ void compareFeatures(const std::vector<TruthFrame>& frames) {
   for (const auto& [plugin, keys] : variants) {
     const std::string label = keys.empty() ? plugin : plugin + " " + keys;
     const auto host = hostOf("features: {plugin: " + plugin + (keys.empty() ? "" : ", " + keys) + "}\n");
-    FeatureMatcher* matcher = instanceOf<FeatureMatcher>(host);
+    Features* matcher = instanceOf<Features>(host);
     if (matcher == nullptr) {
       std::printf("%-40s not built\n", label.c_str());
       continue;
@@ -363,7 +363,7 @@ FramePipeline perFrame(std::vector<TruthFrame> frames) {
   const auto orb_host = hostOf(slot("features", "orb"));
   const auto icp_host = hostOf(slot("registration", "icp_color_point_to_plane"));
   Segmenter* segmenter = instanceOf<Segmenter>(segmenter_host);
-  FeatureMatcher* orb = instanceOf<FeatureMatcher>(orb_host);
+  Features* orb = instanceOf<Features>(orb_host);
   Registration* icp = instanceOf<Registration>(icp_host);
   if (icp == nullptr) return out;
   out.segmentation = segmenter ? "table_cluster" : "table_cluster not built: perception_support extractObject timed instead";

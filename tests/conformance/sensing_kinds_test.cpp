@@ -87,7 +87,7 @@ class FeaturesConformance : public PluginSuite {};
 TEST_P(FeaturesConformance, IdenticalFramesGiveIdentityOrTheFlaggedFallback) {
   Host host(GetParam());
   const ReferenceScene& scene = referenceScene();
-  const InitialGuess guess = host.get<FeatureMatcher>().estimate(scene.frame, scene.mask, scene.frame, scene.mask);
+  const InitialGuess guess = host.get<Features>().estimate(scene.frame, scene.mask, scene.frame, scene.mask);
   EXPECT_LE(guess.inliers, guess.matches);
   const Eigen::AngleAxisd rotation(guess.T_previous_current.linear());
   EXPECT_LT(rotation.angle(), 1e-3);

@@ -44,7 +44,7 @@ struct Timed {
   double seconds = 0.0;
 };
 
-Timed estimateTimed(FeatureMatcher& matcher, const TruthFrame& previous, const TruthFrame& current) {
+Timed estimateTimed(Features& matcher, const TruthFrame& previous, const TruthFrame& current) {
   const auto start = std::chrono::steady_clock::now();
   Timed result;
   result.guess = matcher.estimate(previous.frame, previous.mask, current.frame, current.mask);
@@ -67,7 +67,7 @@ Timed estimateAndReport(const std::string& plugin, double previous_yaw, double c
   PluginHost host(configOf(plugin));
   const TruthFrame& previous = milkBoxAt(previous_yaw);
   const TruthFrame& current = milkBoxAt(current_yaw);
-  const Timed t = estimateTimed(host.get<FeatureMatcher>(), previous, current);
+  const Timed t = estimateTimed(host.get<Features>(), previous, current);
   std::ostringstream what;
   what << previous_yaw << " -> " << current_yaw << " deg";
   report(plugin, what.str(), t, trueMotion(previous, current));
@@ -109,7 +109,7 @@ TEST_P(FeatureMatcherOnMilkBox, InlierPairsAreTheSameObjectPointInBothFrames) {
   PluginHost host(configOf(GetParam()));
   const TruthFrame& previous = milkBoxAt(0);
   const TruthFrame& current = milkBoxAt(15);
-  const InitialGuess guess = host.get<FeatureMatcher>().estimate(previous.frame, previous.mask, current.frame, current.mask);
+  const InitialGuess guess = host.get<Features>().estimate(previous.frame, previous.mask, current.frame, current.mask);
   ASSERT_FALSE(guess.inlier_pairs.empty());
   const Pose3 truth = trueMotion(previous, current);
   for (const auto& [p, c] : guess.inlier_pairs) {
@@ -138,10 +138,10 @@ TEST_P(FeatureMatcherOnMilkBox, AnEmptyMaskIsAFlaggedFallback) {
   const TruthFrame& f = milkBoxAt(0);
   ImageMask nothing{f.mask.width, f.mask.height, std::vector<std::uint8_t>(f.mask.data.size(), 0)};
   InitialGuess guess;
-  ASSERT_NO_THROW(guess = host.get<FeatureMatcher>().estimate(f.frame, f.mask, f.frame, nothing));
+  ASSERT_NO_THROW(guess = host.get<Features>().estimate(f.frame, f.mask, f.frame, nothing));
   expectFlaggedIdentity(guess);
   EXPECT_EQ(guess.keypoints_current, 0);
-  ASSERT_NO_THROW(guess = host.get<FeatureMatcher>().estimate(f.frame, ImageMask{}, f.frame, f.mask));
+  ASSERT_NO_THROW(guess = host.get<Features>().estimate(f.frame, ImageMask{}, f.frame, f.mask));
   expectFlaggedIdentity(guess);
   EXPECT_EQ(guess.keypoints_previous, 0);
 }
@@ -159,7 +159,7 @@ TEST_P(FeatureMatcherOnMilkBox, ATinyMaskAtTheBorderIsAFlaggedFallback) {
     for (int v = f.mask.height - size; v < f.mask.height; ++v)
       for (int u = 0; u < size; ++u) near.depth[std::size_t(v) * f.mask.width + u] = 0.9f;
     InitialGuess guess;
-    ASSERT_NO_THROW(guess = host.get<FeatureMatcher>().estimate(f.frame, f.mask, near, corner)) << size << " px";
+    ASSERT_NO_THROW(guess = host.get<Features>().estimate(f.frame, f.mask, near, corner)) << size << " px";
     expectFlaggedIdentity(guess);
   }
 }
@@ -170,7 +170,7 @@ TEST_P(FeatureMatcherOnMilkBox, AFrameWithoutDepthIsAFlaggedFallback) {
   RgbdFrame blind = f.frame;
   std::fill(blind.depth.begin(), blind.depth.end(), std::numeric_limits<float>::quiet_NaN());
   InitialGuess guess;
-  ASSERT_NO_THROW(guess = host.get<FeatureMatcher>().estimate(f.frame, f.mask, blind, f.mask));
+  ASSERT_NO_THROW(guess = host.get<Features>().estimate(f.frame, f.mask, blind, f.mask));
   expectFlaggedIdentity(guess);
   EXPECT_EQ(guess.inliers, 0);
 }
@@ -180,7 +180,7 @@ TEST_P(FeatureMatcherOnMilkBox, AMaskOfAnotherSizeIsRefusedByName) {
   const TruthFrame& f = milkBoxAt(0);
   const ImageMask small{32, 24, std::vector<std::uint8_t>(32 * 24, 1)};
   try {
-    host.get<FeatureMatcher>().estimate(f.frame, f.mask, f.frame, small);
+    host.get<Features>().estimate(f.frame, f.mask, f.frame, small);
     FAIL() << "a 32x24 mask on a 640x480 frame was accepted";
   } catch (const InvalidInputError& e) {
     EXPECT_NE(std::string(e.what()).find("current mask: 32x24"), std::string::npos) << e.what();
@@ -203,7 +203,7 @@ TEST_P(FeatureMatcherOnMilkBox, TheSameSeedGivesTheSameResult) {
   const TruthFrame& current = milkBoxAt(15);
   const auto run = [&] {
     PluginHost host("seed: 7\n" + configOf(GetParam()));
-    return host.get<FeatureMatcher>().estimate(previous.frame, previous.mask, current.frame, current.mask);
+    return host.get<Features>().estimate(previous.frame, previous.mask, current.frame, current.mask);
   };
   expectSameGuess(run(), run());
 }
@@ -221,9 +221,9 @@ TEST(AsiftFeatures, FramesFortyDegreesApartStillGiveTheTrueMotion) {
 TEST(AsiftFeatures, ReusingTheFeaturesOfASharedFrameChangesNothing) {
   PluginHost cached(configOf("asift"));
   PluginHost fresh(configOf("asift", "cached_frames: 0"));
-  estimateTimed(cached.get<FeatureMatcher>(), milkBoxAt(0), milkBoxAt(15));
-  const Timed reused = estimateTimed(cached.get<FeatureMatcher>(), milkBoxAt(15), milkBoxAt(40));
-  const Timed anew = estimateTimed(fresh.get<FeatureMatcher>(), milkBoxAt(15), milkBoxAt(40));
+  estimateTimed(cached.get<Features>(), milkBoxAt(0), milkBoxAt(15));
+  const Timed reused = estimateTimed(cached.get<Features>(), milkBoxAt(15), milkBoxAt(40));
+  const Timed anew = estimateTimed(fresh.get<Features>(), milkBoxAt(15), milkBoxAt(40));
   const Pose3 truth = trueMotion(milkBoxAt(15), milkBoxAt(40));
   report("asift", "15 -> 40 reused", reused, truth);
   report("asift", "15 -> 40 anew", anew, truth);
@@ -236,8 +236,8 @@ TEST(AsiftFeatures, ReusingTheFeaturesOfASharedFrameChangesNothing) {
 std::pair<Timed, Timed> allViewsAndScheduled(const std::string& schedule) {
   PluginHost all(configOf("asift", "roll_span_deg: 180"));
   PluginHost scheduled(configOf("asift", schedule));
-  return {estimateTimed(all.get<FeatureMatcher>(), milkBoxAt(0), milkBoxAt(15)),
-          estimateTimed(scheduled.get<FeatureMatcher>(), milkBoxAt(0), milkBoxAt(15))};
+  return {estimateTimed(all.get<Features>(), milkBoxAt(0), milkBoxAt(15)),
+          estimateTimed(scheduled.get<Features>(), milkBoxAt(0), milkBoxAt(15))};
 }
 
 // roll_span_deg splits Yu & Morel's views in two; a pair whose first views
@@ -275,7 +275,7 @@ TEST(FeatureImageScale, KeypointsFromAShrunkCropLieOnTheirFullSizePixels) {
     SCOPED_TRACE(plugin + " with " + keys);
     PluginHost host(configOf(plugin, keys));
     const InitialGuess guess =
-        host.get<FeatureMatcher>().estimate(milkBoxAt(0).frame, milkBoxAt(0).mask, milkBoxAt(15).frame, milkBoxAt(15).mask);
+        host.get<Features>().estimate(milkBoxAt(0).frame, milkBoxAt(0).mask, milkBoxAt(15).frame, milkBoxAt(15).mask);
     expectGoodMotion(guess, truth, 20);
     for (const auto& [p, c] : guess.inlier_pairs) EXPECT_LT((truth * c.cast<double>() - p.cast<double>()).norm(), 0.02);
   }

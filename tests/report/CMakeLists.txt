@@ -11,7 +11,7 @@ set_tests_properties(report.fixture_folders PROPERTIES FIXTURES_SETUP report_fol
 # The fixture's cells run the simulated world and the method's plugins.
 set(report_plugin_targets)
 foreach(plugin_target aom_sim aom_table_cluster aom_opencv_features aom_registration aom_loop_optimizers
-                      aom_push_planners aom_feasibility aom_task_scorers aom_meshers)
+                      aom_push_planners aom_grasp_evaluators aom_stability_checkers aom_task_scorers aom_meshers)
   if(TARGET ${plugin_target})
     list(APPEND report_plugin_targets ${plugin_target})
   endif()

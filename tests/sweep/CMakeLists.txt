@@ -30,7 +30,7 @@ endfunction()
 # The cells of the real sweeps run the simulated world and the method's plugins.
 set(sweep_plugin_targets)
 foreach(plugin_target aom_sim aom_table_cluster aom_opencv_features aom_registration aom_loop_optimizers
-                      aom_push_planners aom_feasibility aom_task_scorers aom_meshers)
+                      aom_push_planners aom_grasp_evaluators aom_stability_checkers aom_task_scorers aom_meshers)
   if(TARGET ${plugin_target})
     list(APPEND sweep_plugin_targets ${plugin_target})
   endif()

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <vector>
 
+#include <aom/text.hpp>
+
 #include "aom/perception/inter_loop.hpp"
 #include "aom/perception/model.hpp"
 
@@ -12,12 +14,6 @@ namespace aom::pipeline::checks {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
-
-std::string fixed(double value, int digits) {
-  char text[64];
-  std::snprintf(text, sizeof text, "%.*f", digits, value);
-  return text;
-}
 
 double yawDeg(const Pose3& motion) {
   const Eigen::Matrix3d& R = motion.linear();

@@ -100,7 +100,7 @@ bool Pipeline::Impl::plan(LoopRecord& record, Result& result) {
                                             1.0, 90.0);
   if (std::abs(record.turned_deg) >= s_.loop_degrees) candidates.proven_height_ratio = heightRatio(record.obb);
   record.candidates = planning::evaluateCandidates(
-      scene, {p_.grasp, p_.stability, p_.scorer, p_.arm->motionCost()}, candidates);
+      scene, {p_.grasp_evaluator, p_.stability_checker, p_.task_scorer, p_.arm->motionCost()}, candidates);
   outputs_.writeTasks(record.loop, record.candidates);
   timer.reset();
   const planning::TerminationDecision decision =

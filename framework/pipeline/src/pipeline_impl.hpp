@@ -18,6 +18,7 @@
 #include <sstream>
 
 #include <aom/errors.hpp>
+#include <aom/text.hpp>
 
 #include "aom/core/run_log.hpp"
 #include "aom/perception/inter_loop.hpp"
@@ -53,12 +54,6 @@ class PhaseTimer {
 inline double yawDeg(const Pose3& motion) {
   const Eigen::Matrix3d& R = motion.linear();
   return std::atan2(R(1, 0) - R(0, 1), R(0, 0) + R(1, 1)) / kDeg;
-}
-
-inline std::string fixed(double value, int digits) {
-  char text[64];
-  std::snprintf(text, sizeof text, "%.*f", digits, value);
-  return text;
 }
 
 /// A captured and segmented frame, with what the feature step needs.

@@ -40,9 +40,9 @@ Plugins pluginsFrom(const core::InstanceSet& instances) {
   slot(p.registration);
   slot(p.loop_optimizer);
   slot(p.push_planner);
-  slot(p.grasp);
-  slot(p.stability);
-  slot(p.scorer);
+  slot(p.grasp_evaluator);
+  slot(p.stability_checker);
+  slot(p.task_scorer);
   slot(p.mesher, false);
   if (!missing.empty())
     throw Error("the modelling pipeline needs an instance in each of the slots " + missing +

@@ -77,7 +77,7 @@ void requireScene(const PlanningScene& scene, const PlanningPlugins& plugins) {
   require(scene.model_W != nullptr && !scene.model_W->empty(), "the model is empty; nothing to plan from");
   require(scene.map != nullptr, "no voxel map; build one over the model's OBB first");
   require(scene.obb.extents.allFinite() && (scene.obb.extents.array() > 0).all(), "the OBB needs positive extents");
-  require(plugins.grasp && plugins.stability && plugins.scorer,
+  require(plugins.grasp_evaluator && plugins.stability_checker && plugins.task_scorer,
           "a grasp_evaluator, a stability_checker and a task_scorer are all needed");
   require(std::isfinite(scene.quality) && scene.quality >= 0 && scene.quality <= 1,
           "quality must lie in [0, 1]; got " + std::to_string(scene.quality));
@@ -238,13 +238,13 @@ std::vector<CandidateEvaluation> evaluateCandidates(const PlanningScene& scene, 
   std::map<ObbSide, Feasibility> grasps, stances;
   const auto graspThrough = [&](ObbSide side) {
     auto it = grasps.find(side);
-    if (it == grasps.end()) it = grasps.emplace(side, plugins.grasp->evaluate(*scene.model_W, scene.obb, side)).first;
+    if (it == grasps.end()) it = grasps.emplace(side, plugins.grasp_evaluator->evaluate(*scene.model_W, scene.obb, side)).first;
     return it->second;
   };
   const auto standOn = [&](ObbSide side) {
     auto it = stances.find(side);
     if (it == stances.end())
-      it = stances.emplace(side, plugins.stability->evaluate(*scene.model_W, scene.obb, side, centre_of_mass)).first;
+      it = stances.emplace(side, plugins.stability_checker->evaluate(*scene.model_W, scene.obb, side, centre_of_mass)).first;
     return it->second;
   };
   // Two changes that leave the box in orientations differing only by a turn
@@ -288,7 +288,7 @@ std::vector<CandidateEvaluation> evaluateCandidates(const PlanningScene& scene, 
     f.pushability = pushability(scene.obb, task.support, settings);
     f.motion = plugins.motion ? plugins.motion->estimateSupportChange({task, scene.obb})
                               : MotionEstimate{true, 0.0, "no motion cost model: counted as reachable"};
-    c.theta = plugins.scorer->score(f);
+    c.theta = plugins.task_scorer->score(f);
     result.push_back(std::move(c));
   }
   return result;

@@ -25,7 +25,7 @@ struct InitialGuess {
   std::vector<std::pair<Eigen::Vector3f, Eigen::Vector3f>> inlier_pairs;
 };
 
-class FeatureMatcher : public Plugin {
+class Features : public Plugin {
  public:
   static constexpr const char* kKind = "features";
   const char* kind() const final { return kKind; }
@@ -47,6 +47,6 @@ class FeatureMatcher : public Plugin {
                                   const RgbdFrame& current, const ImageMask& current_mask) = 0;
 };
 
-namespace kinds { using features = FeatureMatcher; }
+namespace kinds { using features = Features; }
 
 }  // namespace aom

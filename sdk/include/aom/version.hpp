@@ -10,5 +10,5 @@
 #define AOM_VERSION_STRING "0.1.0"
 
 #ifndef AOM_SDK_ABI_VERSION
-#define AOM_SDK_ABI_VERSION 8
+#define AOM_SDK_ABI_VERSION 9
 #endif

@@ -51,13 +51,13 @@ struct Plugins {
   Camera* camera = nullptr;
   Arm* arm = nullptr;
   Segmenter* segmenter = nullptr;
-  FeatureMatcher* features = nullptr;
+  Features* features = nullptr;
   Registration* registration = nullptr;
   LoopOptimizer* loop_optimizer = nullptr;
   PushPlanner* push_planner = nullptr;
-  GraspEvaluator* grasp = nullptr;
-  StabilityChecker* stability = nullptr;
-  TaskScorer* scorer = nullptr;
+  GraspEvaluator* grasp_evaluator = nullptr;
+  StabilityChecker* stability_checker = nullptr;
+  TaskScorer* task_scorer = nullptr;
   Mesher* mesher = nullptr;
 };
 /// Looks the slots up by kind name; throws Error naming every missing slot.

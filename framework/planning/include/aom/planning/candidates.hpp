@@ -81,9 +81,9 @@ Feasibility tipFeasibility(const PlanningScene& scene, const SupportTask& task, 
 /// The plugins that judge a candidate. `motion` may be null (no cost model:
 /// every change counts as reachable at cost 0).
 struct PlanningPlugins {
-  GraspEvaluator* grasp = nullptr;
-  StabilityChecker* stability = nullptr;
-  TaskScorer* scorer = nullptr;
+  GraspEvaluator* grasp_evaluator = nullptr;
+  StabilityChecker* stability_checker = nullptr;
+  TaskScorer* task_scorer = nullptr;
   const MotionCostModel* motion = nullptr;
 };
 

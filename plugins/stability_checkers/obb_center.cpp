@@ -5,10 +5,14 @@
 // The centre-of-mass argument is not used: the method judges by the box.
 #include <aom/stability_checker.hpp>
 
-#include "feasibility_support.hpp"
+#include <aom/text.hpp>
 
-namespace aom::feasibility {
+#include "stance_rules.hpp"
+
+namespace aom::stability_checkers {
 namespace {
+
+using namespace box_frame;
 
 class ObbCenter final : public StabilityChecker {
  public:
@@ -37,8 +41,8 @@ class ObbCenter final : public StabilityChecker {
     hidden_ = HiddenSupportRule::read(params);
     round_ = RoundSideRule::read(params);
     if (hidden_.use_footprint && hidden_.table_tolerance < rule_.band)
-      throw ConfigError("table_tolerance", fmt(hidden_.table_tolerance) + " m is below flat_tolerance " +
-                                               fmt(rule_.band) +
+      throw ConfigError("table_tolerance", fixed(hidden_.table_tolerance, 3) + " m is below flat_tolerance " +
+                                               fixed(rule_.band, 3) +
                                                " m: a side whose patch lies on the table would not count as "
                                                "standing on it; raise table_tolerance to at least flat_tolerance");
   }
@@ -58,4 +62,4 @@ class ObbCenter final : public StabilityChecker {
 
 AOM_PLUGIN(stability_checker, ObbCenter, "obb_center")
 
-}  // namespace aom::feasibility
+}  // namespace aom::stability_checkers

@@ -18,12 +18,14 @@
 #include <cmath>
 #include <limits>
 
+#include <aom/box_frame/box_frame.hpp>
 #include <aom/grasp_evaluator.hpp>
+#include <aom/text.hpp>
 
-#include "feasibility_support.hpp"
-
-namespace aom::feasibility {
+namespace aom::grasp_evaluators {
 namespace {
+
+using namespace box_frame;
 
 /// Axis-aligned rectangle of 2-D points, for the overlap of two patches.
 struct Rect {
@@ -76,11 +78,11 @@ class ParallelJaw final : public GraspEvaluator {
     min_points_ = std::size_t(params.integer("min_patch_points"));
     min_area_ = params.real("min_patch_area");
     if (clearance_ >= max_opening_)
-      throw ConfigError("clearance", fmt(clearance_) + " m leaves no opening of max_opening " + fmt(max_opening_) +
+      throw ConfigError("clearance", fixed(clearance_, 3) + " m leaves no opening of max_opening " + fixed(max_opening_, 3) +
                                          " m; the clearance must be smaller than the opening");
     if (2 * patch_depth_ >= max_opening_ - clearance_)
-      throw ConfigError("patch_depth", "the two bands of " + fmt(patch_depth_) + " m overlap for objects that fit the " +
-                                           fmt(max_opening_ - clearance_) +
+      throw ConfigError("patch_depth", "the two bands of " + fixed(patch_depth_, 3) + " m overlap for objects that fit the " +
+                                           fixed(max_opening_ - clearance_, 3) +
                                            " m usable opening; use a patch_depth below half of it");
   }
 
@@ -89,7 +91,7 @@ class ParallelJaw final : public GraspEvaluator {
     const Eigen::Vector3d approach_W = obb.T_W_B.linear() * sideNormal(approach);
     if (approach_W.z() < -0.7)
       return {false, 0.0, std::string("the hand would approach ") + toString(approach) +
-                              " from below the table top (side normal z " + fmt(approach_W.z()) +
+                              " from below the table top (side normal z " + fixed(approach_W.z(), 3) +
                               "); approach through a side or the top"};
     const int a = axisOf(approach);
     const int c = a == 0 ? 1 : a == 1 ? 0 : (obb.extents.x() <= obb.extents.y() ? 0 : 1);
@@ -101,12 +103,12 @@ class ParallelJaw final : public GraspEvaluator {
     const double width = hi_c - lo_c, usable = max_opening_ - clearance_;
     const char* axis_name[] = {"x", "y", "z"};
     if (width > usable)
-      return {false, 0.0, fmt(width) + " m across the fingers (box " + axis_name[c] + "); the gripper opens to " +
-                              fmt(max_opening_) + " m less " + fmt(clearance_) + " m clearance"};
+      return {false, 0.0, fixed(width, 3) + " m across the fingers (box " + axis_name[c] + "); the gripper opens to " +
+                              fixed(max_opening_, 3) + " m less " + fixed(clearance_, 3) + " m clearance"};
     if (hi_t - lo_t > max_approach_width_)
-      return {false, 0.0, std::string(toString(approach)) + " is " + fmt(hi_t - lo_t) + " m wide along the pads (box " +
+      return {false, 0.0, std::string(toString(approach)) + " is " + fixed(hi_t - lo_t, 3) + " m wide along the pads (box " +
                               axis_name[t] + "); the hand holds at most max_approach_width " +
-                              fmt(max_approach_width_) + " m"};
+                              fixed(max_approach_width_, 3) + " m"};
     return judgePatches(cloud, obb, c, width, usable);
   }
 
@@ -136,21 +138,21 @@ class ParallelJaw final : public GraspEvaluator {
       const char* name = toString(k == 0 ? pos : neg);
       if (patches[k].points < min_points_ || patches[k].area < min_area_)
         return {false, 0.0, std::string("finger patch on ") + name + ": " + std::to_string(patches[k].points) +
-                                " points" + contact + " within " + fmt(patch_depth_) + " m covering " +
-                                fmt(patches[k].area, 5) + " m^2; a finger needs min_patch_points " +
-                                std::to_string(min_points_) + " and min_patch_area " + fmt(min_area_, 5) +
+                                " points" + contact + " within " + fixed(patch_depth_, 3) + " m covering " +
+                                fixed(patches[k].area, 5) + " m^2; a finger needs min_patch_points " +
+                                std::to_string(min_points_) + " and min_patch_area " + fixed(min_area_, 5) +
                                 " m^2 (model that side, or grasp through another)"};
     }
     const double pinched = patches[0].rect.overlap(patches[1].rect);
     if (pinched < min_area_)
       return {false, 0.0, std::string("the patches on ") + toString(pos) + " and " + toString(neg) + " face each other over " +
-                              fmt(pinched, 5) + " m^2; the fingers need min_patch_area " + fmt(min_area_, 5) +
+                              fixed(pinched, 5) + " m^2; the fingers need min_patch_area " + fixed(min_area_, 5) +
                               " m^2 opposite each other"};
     const auto [u, v] = planeAxes(c);
     const double face = obb.extents[u] * obb.extents[v];
     const double score = 0.5 * ((usable - width) / usable + std::min(1.0, pinched / face));
     return {true, std::clamp(score, 0.0, 1.0),
-            fmt(width) + " m across the fingers of " + fmt(usable) + " m usable; " + fmt(pinched, 5) + " m^2 pinched"};
+            fixed(width, 3) + " m across the fingers of " + fixed(usable, 3) + " m usable; " + fixed(pinched, 5) + " m^2 pinched"};
   }
 
   double max_opening_ = 0.15, clearance_ = 0.01, max_approach_width_ = 0.3, patch_depth_ = 0.01;
@@ -162,4 +164,4 @@ class ParallelJaw final : public GraspEvaluator {
 
 AOM_PLUGIN(grasp_evaluator, ParallelJaw, "parallel_jaw")
 
-}  // namespace aom::feasibility
+}  // namespace aom::grasp_evaluators

@@ -5,10 +5,14 @@
 // the margin relative to the hull's size (½ √area, the inradius of a square).
 #include <aom/stability_checker.hpp>
 
-#include "feasibility_support.hpp"
+#include <aom/text.hpp>
 
-namespace aom::feasibility {
+#include "stance_rules.hpp"
+
+namespace aom::stability_checkers {
 namespace {
+
+using namespace box_frame;
 
 class SupportPolygon final : public StabilityChecker {
  public:
@@ -39,8 +43,8 @@ class SupportPolygon final : public StabilityChecker {
     hidden_ = HiddenSupportRule::read(params);
     round_ = RoundSideRule::read(params);
     if (hidden_.use_footprint && hidden_.table_tolerance < rule_.band)
-      throw ConfigError("table_tolerance", fmt(hidden_.table_tolerance) + " m is below contact_band " +
-                                               fmt(rule_.band) +
+      throw ConfigError("table_tolerance", fixed(hidden_.table_tolerance, 3) + " m is below contact_band " +
+                                               fixed(rule_.band, 3) +
                                                " m: a side whose contacts lie on the table would not count as "
                                                "standing on it; raise table_tolerance to at least contact_band");
   }
@@ -62,4 +66,4 @@ class SupportPolygon final : public StabilityChecker {
 
 AOM_PLUGIN(stability_checker, SupportPolygon, "support_polygon")
 
-}  // namespace aom::feasibility
+}  // namespace aom::stability_checkers

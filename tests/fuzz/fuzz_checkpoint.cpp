@@ -47,9 +47,11 @@ std::string sealed(std::string_view body) {
   return bytes;
 }
 
-/// Pipeline::restoreCheckpoint's reads, in its order (pipeline.cpp).
+/// The pipeline state's fields in the checkpoint's order: Pipeline::Impl::runState
+/// (run_state.cpp), with the loop in progress as its codec::fields (pipeline_impl.hpp).
 void decodePipelineState(const std::string& bytes) {
   StateReader in(bytes, "the pipeline");
+  codec::Loading archive(in);
   int loop = 0, quality_loops = 0, merges = 0;
   bool stopped = false, complete = false;
   std::string stop_reason;
@@ -57,26 +59,18 @@ void decodePipelineState(const std::string& bytes) {
   Pose3 prior, T_W_M;
   std::vector<LoopRecord> loops;
   std::vector<LoopEdge> edges;
-  in.get(loop);
-  codec::get(in, prior);
-  in.get(stopped);
-  in.get(complete), in.get(stop_reason), in.get(ocplane);
-  codec::get(in, T_W_M);
-  codec::getAll(in, loops);
-  codec::getAll(in, edges);
-  in.get(quality_loops);
-  in.get(merges);
+  archive(loop, prior, stopped, complete, stop_reason, ocplane, T_W_M);
+  archive(loops, edges, quality_loops, merges);
   if (in.read<bool>()) {
     LoopRecord record;
     RgbdFrame kept, latest;
     Segmentation kept_segmentation, latest_segmentation;
     PushHistory history;
+    bool latest_is_kept = false;
     int failed = 0, stance_start = 0;
-    codec::get(in, record);
-    codec::get(in, kept), codec::get(in, kept_segmentation);
-    if (!in.read<bool>()) codec::get(in, latest), codec::get(in, latest_segmentation);
-    codec::get(in, history);
-    in.get(failed), in.get(stance_start);
+    archive(record, kept, kept_segmentation, latest_is_kept);
+    if (!latest_is_kept) archive(latest, latest_segmentation);
+    archive(history, failed, stance_start);
   }
   in.expectEnd();
 }

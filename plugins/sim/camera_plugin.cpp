@@ -27,17 +27,11 @@ inline int roundToInt(double x) { return int(x + 1e6 + 0.5) - 1000000; }
 
 /// Camera pose looking at `target` from `distance`, `elevation` above the
 /// table and `azimuth` around it (0 = from +x). OpenCV axes: z forward, y down.
-Pose3 lookAt(const Eigen::Vector3d& target, double distance, double elevation, double azimuth) {
+Pose3 lookFrom(const Eigen::Vector3d& target, double distance, double elevation, double azimuth) {
   const Eigen::Vector3d eye =
       target + distance * Eigen::Vector3d(std::cos(elevation) * std::cos(azimuth), std::cos(elevation) * std::sin(azimuth),
                                           std::sin(elevation));
-  const Eigen::Vector3d forward = (target - eye).normalized();
-  const Eigen::Vector3d right = forward.cross(Eigen::Vector3d::UnitZ()).normalized();
-  const Eigen::Vector3d down = forward.cross(right);
-  Pose3 pose = Pose3::Identity();
-  pose.linear() << right, down, forward;
-  pose.translation() = eye;
-  return pose;
+  return lookAt(eye, target);
 }
 
 class SimKinectV1 final : public Camera {
@@ -83,7 +77,7 @@ class SimKinectV1 final : public Camera {
     K_.fy = params.real("fy");
     K_.cx = params.real("cx");
     K_.cy = params.real("cy");
-    T_W_C_ = lookAt(vector3(params.reals("look_at")), params.real("distance"), params.real("elevation_deg") * M_PI / 180,
+    T_W_C_ = lookFrom(vector3(params.reals("look_at")), params.real("distance"), params.real("elevation_deg") * M_PI / 180,
                     params.real("azimuth_deg") * M_PI / 180);
     readNoise(params);
     light_ = vector3(params.reals("light_direction"));

@@ -62,9 +62,7 @@ planning::PlanningScene standingScene(const PointCloud& model, const Eigen::Vect
   scene.obb.T_W_B.translation() = Eigen::Vector3d(0, y, 0.5 * size.z());
   scene.obb.extents = size;
   const Eigen::Vector3d eye(0.0, -0.8 * std::cos(35 * kDeg), 0.8 * std::sin(35 * kDeg));
-  const Eigen::Vector3d forward = -eye.normalized(), right = forward.cross(Eigen::Vector3d::UnitZ()).normalized();
-  scene.T_W_camera.linear() << right, forward.cross(right), forward;  // x right, y down, z along the view
-  scene.T_W_camera.translation() = eye;
+  scene.T_W_camera = lookAt(eye, Eigen::Vector3d::Zero());
   return scene;
 }
 

@@ -24,12 +24,7 @@ struct SyntheticScene {
   /// Camera `height` m above the table, `distance` m back along -x, looking at the origin.
   static SyntheticScene looking(double height, double distance) {
     SyntheticScene s;
-    const Eigen::Vector3d eye(-distance, 0.0, height), forward = (-eye).normalized();
-    const Eigen::Vector3d right = forward.cross(Eigen::Vector3d::UnitZ()).normalized(), down = forward.cross(right);
-    s.T_W_C.linear().col(0) = right;
-    s.T_W_C.linear().col(1) = down;
-    s.T_W_C.linear().col(2) = forward;
-    s.T_W_C.translation() = eye;
+    s.T_W_C = lookAt(Eigen::Vector3d(-distance, 0.0, height), Eigen::Vector3d::Zero());
     return s;
   }
 

@@ -26,13 +26,7 @@ inline Intrinsics syntheticIntrinsics(int width = 64, int height = 48) {
 inline Pose3 syntheticCameraPose() {
   const double elevation = 35.0 * M_PI / 180.0;
   const Eigen::Vector3d eye(-0.8 * std::cos(elevation), 0.0, 0.8 * std::sin(elevation));
-  const Eigen::Vector3d forward = (-eye).normalized();
-  const Eigen::Vector3d right = forward.cross(Eigen::Vector3d::UnitZ()).normalized();
-  const Eigen::Vector3d down = forward.cross(right);
-  Pose3 pose = Pose3::Identity();
-  pose.linear() << right, down, forward;
-  pose.translation() = eye;
-  return pose;
+  return lookAt(eye, Eigen::Vector3d::Zero());
 }
 
 /// Frame `n`: colour (u * 3 + n, v * 5 + 2n, u + v + 7n) mod 256; depth

@@ -16,18 +16,6 @@ constexpr ObbSide kPX = ObbSide::PosX, kNX = ObbSide::NegX, kPY = ObbSide::PosY,
 
 int axisOf(ObbSide side) { return static_cast<int>(side) / 2; }
 
-Pose3 lookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target) {
-  // OpenCV camera axes: z forward, x right, y down (z up in the scene).
-  const Eigen::Vector3d z = (target - eye).normalized();
-  Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ());
-  if (x.norm() < 1e-9) x = Eigen::Vector3d::UnitX();
-  x.normalize();
-  Pose3 pose = Pose3::Identity();
-  pose.linear() << x, z.cross(x), z;
-  pose.translation() = eye;
-  return pose;
-}
-
 // A pinhole camera whose pixels cover `spacing` metres at `distance`, wide
 // enough for a sphere of `radius` there.
 Intrinsics virtualIntrinsics(double distance, double radius, double spacing) {

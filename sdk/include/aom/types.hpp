@@ -28,6 +28,20 @@ inline bool isRigid(const Pose3& pose, double tolerance = 1e-6) {
          std::abs(R.determinant() - 1.0) < tolerance;
 }
 
+/// The pose T_W_C of a camera at `eye` looking at `target`, in OpenCV axes: z
+/// along the view, x to the right, y down, so that the world's +z is up in the
+/// image (looking straight down or up, x is the world's +x).
+inline Pose3 lookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target) {
+  const Eigen::Vector3d z = (target - eye).normalized();
+  Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ());
+  if (x.norm() < 1e-9) x = Eigen::Vector3d::UnitX();
+  x.normalize();
+  Pose3 pose = Pose3::Identity();
+  pose.linear() << x, z.cross(x), z;
+  pose.translation() = eye;
+  return pose;
+}
+
 /// Pinhole intrinsics of a depth-registered RGB-D camera.
 struct Intrinsics {
   int width = 640;

@@ -160,7 +160,9 @@ double deviceSeconds(const core::TimingTotals& timings, const core::ResolvedConf
     const core::InstanceConfig* instance = config.find(key.first);
     if (instance == nullptr) continue;
     const std::string& kind = instance->plugin->kind;
-    if (kind == "world" || kind == "camera" || kind == "arm") total += entry.seconds;
+    // An arm's motion estimates are the planner's questions, computed, not the device moving.
+    const bool estimate = key.second.rfind("estimate_", 0) == 0;
+    if ((kind == "world" || kind == "camera" || kind == "arm") && !estimate) total += entry.seconds;
   }
   return total;
 }

@@ -55,6 +55,24 @@ TEST(Watchdog, AStalledArmCallStopsTheRunByNameAndTheRunResumes) {
   EXPECT_FALSE(fs::exists(run / "checkpoint"));
 }
 
+// The arm's motion estimates (what the push planner and the candidates ask
+// before an action) are the arm's calls too, under the same limit.
+TEST(Watchdog, AStalledMotionEstimateStopsTheRunByName) {
+  TempFolder folder("watchdog_estimate");
+  const fs::path run = folder.path() / "run";
+  const CommandResult stalled = runAom("run tests/end_to_end/configs/stalling_arm.yaml --set arm.stall_from_push=0 "
+                                       "--set arm.stall_estimates=true --out " + run.string());
+  ASSERT_EQ(stalled.exit_code, 3) << stalled.err;
+  const std::string named = "arm 'arm' (plugin stalling_arm) call estimate_";
+  EXPECT_NE(stalled.err.find(named), std::string::npos) << stalled.err;
+  EXPECT_NE(stalled.err.find("did not return within 5 s (pipeline.plugin_timeout_s.arm)"), std::string::npos)
+      << stalled.err;
+  nlohmann::json metrics;
+  std::ifstream(run / "metrics.json") >> metrics;
+  EXPECT_EQ(metrics["plugin_timeout"]["call"].get<std::string>().rfind("estimate_", 0), 0u) << metrics["plugin_timeout"];
+  EXPECT_TRUE(fs::exists(run / "checkpoint" / "state.bin"));
+}
+
 TEST(Watchdog, AnInstanceThatStallsWhileConfiguredStopsTheRunByName) {
   TempFolder folder("watchdog_configure");
   const auto started = std::chrono::steady_clock::now();

@@ -58,8 +58,10 @@ class Arm : public Plugin {
                          context(), "changeSupport needs an OBB with positive extents and a rigid pose");
     return timed("change_support", [&] { return doChangeSupport(action); });
   }
-  /// nullptr when the arm cannot predict reachability or cost.
-  const MotionCostModel* motionCost() const { return doMotionCost(); }
+  /// nullptr when the arm cannot predict reachability or cost. The estimates
+  /// are the arm's calls like any other: timed and watched (`estimate_push`,
+  /// `estimate_support_change`, under pipeline.plugin_timeout_s.arm).
+  const MotionCostModel* motionCost() const { return doMotionCost() != nullptr ? &watched_motion_cost_ : nullptr; }
   /// nullptr when the arm cannot move the object as an outside agent would.
   ObjectDisturbance* disturbance() { return doDisturbance(); }
 
@@ -70,6 +72,21 @@ class Arm : public Plugin {
   virtual ObjectDisturbance* doDisturbance() { return nullptr; }
 
  private:
+  /// The arm's own model, each estimate through Plugin::timed.
+  class WatchedMotionCost final : public MotionCostModel {
+   public:
+    explicit WatchedMotionCost(const Arm& arm) : arm_(arm) {}
+    MotionEstimate estimatePush(const PushAction& action) const override {
+      return arm_.timed("estimate_push", [&] { return arm_.doMotionCost()->estimatePush(action); });
+    }
+    MotionEstimate estimateSupportChange(const SupportChangeAction& action) const override {
+      return arm_.timed("estimate_support_change", [&] { return arm_.doMotionCost()->estimateSupportChange(action); });
+    }
+
+   private:
+    const Arm& arm_;
+  };
+
   void checkPush(const PushAction& action) {
     const double norm = action.direction_W.norm();
     detail::requireInput(action.contact_W.allFinite() && std::abs(norm - 1.0) < 1e-6, context(),
@@ -78,6 +95,8 @@ class Arm : public Plugin {
     detail::requireInput(std::isfinite(action.distance) && action.distance > 0.0, context(),
                          "push distance must be > 0 m; got " + std::to_string(action.distance));
   }
+
+  const WatchedMotionCost watched_motion_cost_{*this};
 };
 
 namespace kinds { using arm = Arm; }

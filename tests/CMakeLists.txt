@@ -290,6 +290,9 @@ if(TARGET aom_pipeline AND TARGET aom_scene AND TARGET aom_report AND TARGET aom
   target_link_libraries(aom_reader_findings_tests PRIVATE aom_pipeline aom_scene aom_report aom_evaluation aom_recording aom_sim_core aom_sweep)
 endif()
 
+# The fuzz targets fed their seed corpora and findings once, without libFuzzer.
+include(fuzz/replay.cmake)
+
 # Real frames in (issue 21): aom import, the table plane, aom segment and the
 # calibration check, on folders the tests write and on ../shared/data/real.
 if(TARGET aom_scene AND TARGET aom_replay AND TARGET aom_table_cluster)

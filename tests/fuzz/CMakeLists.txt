@@ -1,4 +1,5 @@
-# libFuzzer targets for every reader of outside data (AOM_FUZZ=ON, `make fuzz`).
+# libFuzzer targets for every reader of outside data (AOM_FUZZ=ON, `make fuzz`;
+# the normal suite feeds them their inputs once: replay.cmake).
 # Only the readers' own sources are compiled here, with
 # -fsanitize=fuzzer,address,undefined; nothing else of the framework is built.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")

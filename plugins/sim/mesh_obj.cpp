@@ -146,8 +146,10 @@ Texture loadObjTexture(const ObjReader& obj) {
     std::replace(file.begin(), file.end(), '\\', '/');  // MTLs written on Windows
     const fs::path image = it->second.mtl.parent_path() / fs::path(file);
     const std::string named_by = "named by map_Kd at " + location(it->second.mtl, it->second.line);
-    if (!fs::is_regular_file(image)) {
-      fail("texture image " + quoted(image) + " " + named_by + " not found; put the image there or fix map_Kd");
+    std::error_code unreadable;  // a name too long for the file system, a folder without access
+    if (!fs::is_regular_file(image, unreadable)) {
+      fail("texture image " + quoted(image) + " " + named_by + " not found" +
+           (unreadable ? " (" + unreadable.message() + ")" : "") + "; put the image there or fix map_Kd");
     }
     Texture texture = readTextureImage(image.string());
     if (texture.empty()) {

@@ -2,11 +2,20 @@
 #include "mesh_files.hpp"
 
 #include <array>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 
 namespace aom::sim {
 namespace {
+
+/// A vertex index as the file gave it (2, 2.5, 1.1e+68): a double far beyond
+/// any integer type cannot be converted to one (undefined behaviour).
+std::string indexText(double index) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.17g", index);
+  return text;
+}
 
 enum class PlyType { Int8, UInt8, Int16, UInt16, Int32, UInt32, Float32, Float64 };
 
@@ -251,7 +260,7 @@ void readPlyFaces(PlyBody& body, const PlyElement& element, RenderMesh& mesh) {
         const double index = body.read(p.type);
         if (i != list) continue;
         if (index < 0 || index >= double(mesh.positions.size()) || index != std::floor(index)) {
-          fail(body.where() + ": face " + std::to_string(f) + " uses vertex index " + std::to_string(long(index)) +
+          fail(body.where() + ": face " + std::to_string(f) + " uses vertex index " + indexText(index) +
                ", out of range: the file has " + std::to_string(mesh.positions.size()) +
                " vertices (indices start at 0); fix the face or re-export the mesh");
         }

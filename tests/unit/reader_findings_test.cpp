@@ -183,6 +183,41 @@ TEST(ReaderFindings, ASimMeshPlyCountBeyondTheFileIsRefusedByName) {
   fs::remove(copy);
 }
 
+// fuzz_mesh_ply: a face's vertex index of 1.1e68 was converted to long for the message (UBSan).
+TEST(ReaderFindings, ASimMeshPlyFaceIndexBeyondEveryIntegerIsNamedAsGiven) {
+  const fs::path copy = written("index.ply", bytesOf(kFindings / "mesh_ply_face_index_1e68.ply"));
+  std::string message;
+  try {
+    aom::sim::loadMeshObject(copy.string());
+  } catch (const aom::Error& e) {
+    message = e.what();
+  }
+  EXPECT_NE(message.find("uses vertex index 1.111111111111111"), std::string::npos) << message;
+  EXPECT_NE(message.find("e+68, out of range: the file has 8 vertices"), std::string::npos) << message;
+  fs::remove(copy);
+}
+
+// fuzz_mesh_obj: a map_Kd name longer than the file system allows made
+// fs::is_regular_file throw filesystem_error out of the reader.
+TEST(ReaderFindings, AnObjTextureNameTooLongForTheFileSystemIsRefusedByName) {
+  const std::string input = bytesOf(kFindings / "mesh_obj_map_kd_name_too_long.obj");
+  const std::size_t cut = input.find("\n#--mtl--\n");
+  ASSERT_NE(cut, std::string::npos);
+  const fs::path folder = fs::temp_directory_path() / "aom_reader_findings_long_map_kd";
+  fs::create_directories(folder);
+  std::ofstream(folder / "textured.obj", std::ios::binary) << input.substr(0, cut);
+  std::ofstream(folder / "textured.mtl", std::ios::binary) << input.substr(cut + 10);
+  std::string message;
+  try {
+    aom::sim::loadMeshObject((folder / "textured.obj").string());
+  } catch (const aom::Error& e) {
+    message = e.what();
+  }
+  EXPECT_NE(message.find("named by map_Kd at"), std::string::npos) << message;
+  EXPECT_NE(message.find("File name too long"), std::string::npos) << message;
+  fs::remove_all(folder);
+}
+
 // fuzz_pcd: a first line of a tab only: PCL ends its header there and dereferenced null.
 TEST(ReaderFindings, APcdHeaderLineOfBlanksIsRefusedByName) {
   const fs::path found = kFindings / "pcd_blank_first_line.pcd";

@@ -72,7 +72,7 @@ test-asan: deps
 TSAN_BUILD_DIR ?= build-tsan
 TSAN_TARGETS ?= aom aom_unit_tests aom_perception_tests aom_planning_tests aom_evaluation_tests \
                 aom_end_to_end_tests aom_sweep_tests
-TSAN_TESTS ?= ^(ParallelFor|Watchdog|WatchdogDeathTest|CheckpointStore|EndToEnd|sweep\.SweepRunner|ModelFusion|ModelLoopLabels|ModelSmoothing|QualityFigures|InterLoopRegistration|VoxelMapParallel|VoxelMapCastViews|IcpColorPointToPlane|TableCluster|CgalPoisson)(\.|$$)
+TSAN_TESTS ?= ^([a-z_]+\.)?(ParallelFor|Watchdog|WatchdogDeathTest|CheckpointStore|EndToEnd|sweep\.SweepRunner|ModelFusion|ModelLoopLabels|ModelSmoothing|QualityFigures|InterLoopRegistration|VoxelMapParallel|VoxelMapCastViews|IcpColorPointToPlane|TableCluster|CgalPoisson)(\.|$$)
 test-tsan: deps
 	cmake -S . -B $(TSAN_BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release -DAOM_SANITIZE=thread -DAOM_BUILD_EXAMPLES=OFF $(CMAKE_ARGS)
 	cmake --build $(TSAN_BUILD_DIR) -j $(JOBS) --target $(TSAN_TARGETS)

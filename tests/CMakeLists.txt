@@ -72,7 +72,9 @@ function(aom_test name)
     gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT ${AOM_TEST_DISCOVERY_TIMEOUT}
       PROPERTIES ENVIRONMENT "AOM_PLUGIN_PATH=" SKIP_RETURN_CODE 77)
   else()
-    aom_discover_suites(${name})
+    # The program's short name first: suite names are unique only within a program.
+    string(REGEX REPLACE "^aom_(.*)_tests$" "\\1." prefix ${name})
+    aom_discover_suites(${name} PREFIX ${prefix})
   endif()
 endfunction()
 

@@ -127,14 +127,21 @@ void readMtl(const fs::path& mtl, std::map<std::string, Material>& materials, st
 /// of the others sample it too: a known limitation, fine for scanned models,
 /// which have one texture each. Undefined or untextured materials are skipped,
 /// as OBJ viewers do.
+/// Why a file could not be looked at, when it is more than that it is absent.
+std::string why(const std::error_code& unreadable) {
+  if (!unreadable || unreadable == std::errc::no_such_file_or_directory) return "";
+  return " (" + unreadable.message() + ")";
+}
+
 Texture loadObjTexture(const ObjReader& obj) {
   std::map<std::string, Material> materials;
   std::vector<std::string> order;
   for (const std::string& name : obj.mtllibs) {
     const fs::path mtl = obj.path.parent_path() / fs::path(name);
-    if (!fs::is_regular_file(mtl)) {
+    std::error_code unreadable;  // a name too long for the file system, a folder without access
+    if (!fs::is_regular_file(mtl, unreadable)) {
       fail("material library " + quoted(mtl) + " named by 'mtllib " + name + "' in " + quoted(obj.path) +
-           " not found; put the .mtl beside the .obj or fix the mtllib line");
+           " not found" + why(unreadable) + "; put the .mtl beside the .obj or fix the mtllib line");
     }
     readMtl(mtl, materials, order);
   }
@@ -148,8 +155,8 @@ Texture loadObjTexture(const ObjReader& obj) {
     const std::string named_by = "named by map_Kd at " + location(it->second.mtl, it->second.line);
     std::error_code unreadable;  // a name too long for the file system, a folder without access
     if (!fs::is_regular_file(image, unreadable)) {
-      fail("texture image " + quoted(image) + " " + named_by + " not found" +
-           (unreadable ? " (" + unreadable.message() + ")" : "") + "; put the image there or fix map_Kd");
+      fail("texture image " + quoted(image) + " " + named_by + " not found" + why(unreadable) +
+           "; put the image there or fix map_Kd");
     }
     Texture texture = readTextureImage(image.string());
     if (texture.empty()) {

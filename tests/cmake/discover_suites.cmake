@@ -13,6 +13,7 @@ execute_process(COMMAND "${EXECUTABLE}" --gtest_list_tests
 if(NOT status EQUAL 0)
   message(FATAL_ERROR "listing the tests of ${EXECUTABLE} failed (${status}):\n${listing}${errors}")
 endif()
+string(REPLACE ";" "\\;" listing "${listing}")  # a parameter's text may hold a ';'
 string(REPLACE "\n" ";" lines "${listing}")
 set(script "")
 set(count 0)

@@ -98,14 +98,14 @@ void expectFlaggedIdentity(const InitialGuess& guess) {
 
 const std::vector<std::string> kAllPlugins = {"asift", "sift", "orb", "akaze"};
 
-class FeatureMatcherOnMilkBox : public ::testing::TestWithParam<std::string> {};
+class FeaturesOnMilkBox : public ::testing::TestWithParam<std::string> {};
 
-TEST_P(FeatureMatcherOnMilkBox, FramesFifteenDegreesApartGiveTheTrueMotion) {
+TEST_P(FeaturesOnMilkBox, FramesFifteenDegreesApartGiveTheTrueMotion) {
   const Timed t = estimateAndReport(GetParam(), 0, 15);
   expectGoodMotion(t.guess, trueMotion(milkBoxAt(0), milkBoxAt(15)), 20);
 }
 
-TEST_P(FeatureMatcherOnMilkBox, InlierPairsAreTheSameObjectPointInBothFrames) {
+TEST_P(FeaturesOnMilkBox, InlierPairsAreTheSameObjectPointInBothFrames) {
   PluginHost host(configOf(GetParam()));
   const TruthFrame& previous = milkBoxAt(0);
   const TruthFrame& current = milkBoxAt(15);
@@ -119,13 +119,13 @@ TEST_P(FeatureMatcherOnMilkBox, InlierPairsAreTheSameObjectPointInBothFrames) {
   }
 }
 
-TEST_P(FeatureMatcherOnMilkBox, FramesFortyDegreesApartAreEitherRightOrAFlaggedFallback) {
+TEST_P(FeaturesOnMilkBox, FramesFortyDegreesApartAreEitherRightOrAFlaggedFallback) {
   const Timed t = estimateAndReport(GetParam(), 0, 40);
   if (t.guess.fallback) expectFlaggedIdentity(t.guess);
   else expectGoodMotion(t.guess, trueMotion(milkBoxAt(0), milkBoxAt(40)), 12);
 }
 
-TEST_P(FeatureMatcherOnMilkBox, IdenticalFramesGiveTheIdentity) {
+TEST_P(FeaturesOnMilkBox, IdenticalFramesGiveTheIdentity) {
   const Timed t = estimateAndReport(GetParam(), 15, 15);
   EXPECT_FALSE(t.guess.fallback);
   EXPECT_GE(t.guess.inliers, 20);
@@ -133,7 +133,7 @@ TEST_P(FeatureMatcherOnMilkBox, IdenticalFramesGiveTheIdentity) {
   EXPECT_LT(t.guess.T_previous_current.translation().norm(), 1e-5);
 }
 
-TEST_P(FeatureMatcherOnMilkBox, AnEmptyMaskIsAFlaggedFallback) {
+TEST_P(FeaturesOnMilkBox, AnEmptyMaskIsAFlaggedFallback) {
   PluginHost host(configOf(GetParam()));
   const TruthFrame& f = milkBoxAt(0);
   ImageMask nothing{f.mask.width, f.mask.height, std::vector<std::uint8_t>(f.mask.data.size(), 0)};
@@ -148,7 +148,7 @@ TEST_P(FeatureMatcherOnMilkBox, AnEmptyMaskIsAFlaggedFallback) {
 
 // A segmenter may hand over a sliver of the object: a crop of a few pixels,
 // at the image border, must not upset the detectors.
-TEST_P(FeatureMatcherOnMilkBox, ATinyMaskAtTheBorderIsAFlaggedFallback) {
+TEST_P(FeaturesOnMilkBox, ATinyMaskAtTheBorderIsAFlaggedFallback) {
   PluginHost host(configOf(GetParam()));
   const TruthFrame& f = milkBoxAt(0);
   for (const int size : {1, 5}) {
@@ -164,7 +164,7 @@ TEST_P(FeatureMatcherOnMilkBox, ATinyMaskAtTheBorderIsAFlaggedFallback) {
   }
 }
 
-TEST_P(FeatureMatcherOnMilkBox, AFrameWithoutDepthIsAFlaggedFallback) {
+TEST_P(FeaturesOnMilkBox, AFrameWithoutDepthIsAFlaggedFallback) {
   PluginHost host(configOf(GetParam()));
   const TruthFrame& f = milkBoxAt(0);
   RgbdFrame blind = f.frame;
@@ -175,7 +175,7 @@ TEST_P(FeatureMatcherOnMilkBox, AFrameWithoutDepthIsAFlaggedFallback) {
   EXPECT_EQ(guess.inliers, 0);
 }
 
-TEST_P(FeatureMatcherOnMilkBox, AMaskOfAnotherSizeIsRefusedByName) {
+TEST_P(FeaturesOnMilkBox, AMaskOfAnotherSizeIsRefusedByName) {
   PluginHost host(configOf(GetParam()));
   const TruthFrame& f = milkBoxAt(0);
   const ImageMask small{32, 24, std::vector<std::uint8_t>(32 * 24, 1)};
@@ -198,7 +198,7 @@ void expectSameGuess(const InitialGuess& a, const InitialGuess& b) {
   for (std::size_t i = 0; i < a.inlier_pairs.size(); ++i) EXPECT_EQ(a.inlier_pairs[i], b.inlier_pairs[i]) << i;
 }
 
-TEST_P(FeatureMatcherOnMilkBox, TheSameSeedGivesTheSameResult) {
+TEST_P(FeaturesOnMilkBox, TheSameSeedGivesTheSameResult) {
   const TruthFrame& previous = milkBoxAt(0);
   const TruthFrame& current = milkBoxAt(15);
   const auto run = [&] {
@@ -208,7 +208,7 @@ TEST_P(FeatureMatcherOnMilkBox, TheSameSeedGivesTheSameResult) {
   expectSameGuess(run(), run());
 }
 
-INSTANTIATE_TEST_SUITE_P(Plugins, FeatureMatcherOnMilkBox, ::testing::ValuesIn(kAllPlugins),
+INSTANTIATE_TEST_SUITE_P(Plugins, FeaturesOnMilkBox, ::testing::ValuesIn(kAllPlugins),
                          [](const auto& info) { return info.param; });
 
 TEST(AsiftFeatures, FramesFortyDegreesApartStillGiveTheTrueMotion) {
@@ -297,7 +297,7 @@ void expectConfigureFailure(const std::string& yaml, const std::string& key) {
   }
 }
 
-TEST(FeatureMatcherConfig, RulesSpanningSeveralKeysAreCheckedAtConfigure) {
+TEST(FeaturesConfig, RulesSpanningSeveralKeysAreCheckedAtConfigure) {
   expectConfigureFailure(configOf("asift", "min_tilt: 4, max_tilt: 2"), "min_tilt: 4 is not below max_tilt 2");
   expectConfigureFailure(configOf("asift", "max_tilt: 4, tilt_step: 4"), "highest tilt of 256");
   expectConfigureFailure(configOf("orb", "crop_margin: 10"), "crop_margin: 10 px is below edge_threshold 31");

@@ -218,6 +218,20 @@ TEST(ReaderFindings, AnObjTextureNameTooLongForTheFileSystemIsRefusedByName) {
   fs::remove_all(folder);
 }
 
+// The same for an mtllib name (found reading the fix above, not by the fuzzer).
+TEST(ReaderFindings, AnObjMaterialLibraryNameTooLongForTheFileSystemIsRefusedByName) {
+  const fs::path copy = written("long_mtllib.obj", bytesOf(kFindings / "mesh_obj_mtllib_name_too_long.obj"));
+  std::string message;
+  try {
+    aom::sim::loadMeshObject(copy.string());
+  } catch (const aom::Error& e) {
+    message = e.what();
+  }
+  EXPECT_NE(message.find("material library"), std::string::npos) << message;
+  EXPECT_NE(message.find("File name too long"), std::string::npos) << message;
+  fs::remove(copy);
+}
+
 // fuzz_pcd: a first line of a tab only: PCL ends its header there and dereferenced null.
 TEST(ReaderFindings, APcdHeaderLineOfBlanksIsRefusedByName) {
   const fs::path found = kFindings / "pcd_blank_first_line.pcd";
